@@ -77,10 +77,12 @@
 //! differences (about 25 % more right-hand sides).
 
 use crate::components::bump_stop::BumpStops;
+use crate::components::flow_table::FlowTable;
 use crate::components::gas_charge::PolytropicCharge;
 use crate::components::lugre::LuGre;
 use crate::components::oil::{CompressionLaw, FluidProperties, Oil};
 use crate::components::valve_network::{PartReport, ValveNetwork};
+use crate::components::valve_report_table::ValveReportTable;
 use crate::engine::SolverChoice;
 use crate::integrators::SolverSettings;
 use crate::model::{DamperModel, ModelInput};
@@ -148,6 +150,35 @@ pub struct TwinTube {
     phi_vap: f64,
     /// Oil content at reference density, m³.
     oil_total: f64,
+    /// The piston and base valves' `Q(Δp)`, tabulated (see
+    /// [`crate::components::flow_table`]).
+    piston_table: FlowTable,
+    base_table: FlowTable,
+    /// Their parts' reports, tabulated on the same nodes (the outputs).
+    piston_reports: ValveReportTable,
+    base_reports: ValveReportTable,
+}
+
+/// Range of the valve tables, Pa (beyond it the networks are solved exactly).
+const VALVE_TABLE_RANGE: f64 = 1e8;
+/// Relative tolerance of the valve tables.
+const VALVE_TABLE_RTOL: f64 = 1e-9;
+
+/// The network's `Q(Δp)` tabulated to [`VALVE_TABLE_RTOL`] on ±[`VALVE_TABLE_RANGE`].
+fn valve_table(net: &ValveNetwork, fluid: &FluidProperties) -> FlowTable {
+    let f = |dp: f64| net.flow(dp, fluid);
+    let q_max = f(VALVE_TABLE_RANGE)
+        .0
+        .abs()
+        .max(f(-VALVE_TABLE_RANGE).0.abs());
+    let (op, om) = net.opening_pressures();
+    FlowTable::new(
+        f,
+        VALVE_TABLE_RANGE,
+        VALVE_TABLE_RTOL,
+        1e-13 * q_max,
+        &[op, om],
+    )
 }
 
 /// Everything the state equations, the force and the Jacobian share.
@@ -253,6 +284,10 @@ impl TwinTube {
         let v_reb0 = a_ann * l_reb + vd_reb;
         let v_com0 = a_pt * l_com + vd_com;
         let fluid = p.oil.properties(t_oil);
+        let piston_table = valve_table(&p.piston_valve, &fluid);
+        let base_table = valve_table(&p.base_valve, &fluid);
+        let piston_reports = ValveReportTable::new(&p.piston_valve, &fluid, piston_table.nodes());
+        let base_reports = ValveReportTable::new(&p.base_valve, &fluid, base_table.nodes());
         let phi_vap = law.log_density_ratio(p_vap).0;
         Ok(Self {
             a_pt,
@@ -266,6 +301,10 @@ impl TwinTube {
             p_vap,
             phi_vap,
             oil_total: v_reb0 + v_com0 + (v_res - v_g0),
+            piston_reports,
+            base_reports,
+            piston_table,
+            base_table,
             p,
         })
     }
@@ -293,6 +332,24 @@ impl TwinTube {
     /// Oil content (volume at the reference pressure), m³: the invariant.
     pub fn oil_content(&self) -> f64 {
         self.oil_total
+    }
+
+    /// Piston-valve flow (m³/s) and `dQ/dΔp` at the drop `dp` from the rebound
+    /// to the compression chamber (the table within its range).
+    #[inline]
+    pub fn piston_flow(&self, dp: f64) -> (f64, f64) {
+        self.piston_table
+            .eval(dp)
+            .unwrap_or_else(|| self.p.piston_valve.flow(dp, &self.fluid))
+    }
+
+    /// Base-valve flow (m³/s) and `dQ/dΔp` at the drop `dp` from the
+    /// compression chamber to the reserve (the table within its range).
+    #[inline]
+    pub fn base_flow(&self, dp: f64) -> (f64, f64) {
+        self.base_table
+            .eval(dp)
+            .unwrap_or_else(|| self.p.base_valve.flow(dp, &self.fluid))
     }
 
     /// `(V_reb, V_com, dV_reb/dt, dV_com/dt)` at stroke `x`, velocity `v`.
@@ -334,8 +391,8 @@ impl TwinTube {
             (gas_floor, true)
         };
         let p_res = self.gas.pressure(v_gas);
-        let (q_p, dq_p) = self.p.piston_valve.flow(p_reb - p_com, &self.fluid);
-        let (q_b, dq_b) = self.p.base_valve.flow(p_com - p_res, &self.fluid);
+        let (q_p, dq_p) = self.piston_flow(p_reb - p_com);
+        let (q_b, dq_b) = self.base_flow(p_com - p_res);
         let w_p = 0.5 * (r_reb + r_com) * q_p;
         let w_b = 0.5 * (r_com + 1.0) * q_b;
         Eval {
@@ -625,12 +682,18 @@ impl DamperModel for TwinTube {
         }
         let mut k = N_FIXED_OUTPUTS;
         let mut buf = [PartReport::default(); MAX_VALVE_PARTS];
-        for (net, dp) in [
-            (&self.p.piston_valve, e.p_reb - e.p_com),
-            (&self.p.base_valve, e.p_com - e.p_res),
+        for (net, table, dp) in [
+            (
+                &self.p.piston_valve,
+                &self.piston_reports,
+                e.p_reb - e.p_com,
+            ),
+            (&self.p.base_valve, &self.base_reports, e.p_com - e.p_res),
         ] {
             let n = net.n_parts();
-            net.report(dp, &self.fluid, &mut buf[..n]);
+            if !table.eval(dp, &mut buf[..n]) {
+                net.report(dp, &self.fluid, &mut buf[..n]);
+            }
             for r in &buf[..n] {
                 if k < outputs.len() {
                     outputs[k] = r.flow;
@@ -645,9 +708,7 @@ impl DamperModel for TwinTube {
     }
 
     /// The model is stiff: the implicit Radau IIA (the engine caps its steps
-    /// at the sample interval). Without a Jacobian hook in the trait it builds
-    /// the Jacobian by finite differences; [`TwinTube::jacobian`] is the
-    /// analytic one for when the hook exists.
+    /// at a few sample intervals), with the analytic Jacobian.
     fn default_solver(&self) -> SolverChoice {
         SolverChoice::Radau5(SolverSettings {
             rtol: 1e-6,
@@ -1120,6 +1181,61 @@ mod tests {
             assert!((o[koil] / m.oil_content() - 1.0).abs() < 1e-8);
         }
         assert!(cavitated);
+    }
+
+    #[test]
+    fn tabulated_valves_match_the_exact_networks() {
+        let m = model();
+        let mut exact = [PartReport::default(); MAX_VALVE_PARTS];
+        let mut tab = [PartReport::default(); MAX_VALVE_PARTS];
+        for (net, table, reports, flow) in [
+            (
+                &m.p.piston_valve,
+                &m.piston_table,
+                &m.piston_reports,
+                TwinTube::piston_flow as fn(&TwinTube, f64) -> (f64, f64),
+            ),
+            (
+                &m.p.base_valve,
+                &m.base_table,
+                &m.base_reports,
+                TwinTube::base_flow,
+            ),
+        ] {
+            assert!(table.len() < 20_000, "{} nodes", table.len());
+            let q_scale = net.flow(1e7, &m.fluid).0.abs();
+            let q_max = net
+                .flow(VALVE_TABLE_RANGE, &m.fluid)
+                .0
+                .abs()
+                .max(net.flow(-VALVE_TABLE_RANGE, &m.fluid).0.abs());
+            let n = net.n_parts();
+            let (mut worst_q, mut worst_part) = (0.0_f64, 0.0_f64);
+            for i in 0..4001 {
+                let s = i as f64 / 4000.0;
+                for dp in [1e-1 * 1e8_f64.powf(s), -1e-1 * 1e8_f64.powf(s)] {
+                    let (q, _) = flow(&m, dp);
+                    let (qe, _) = net.flow(dp, &m.fluid);
+                    // In units of the table's tolerance.
+                    let tol = 1e-13 * q_max + VALVE_TABLE_RTOL * qe.abs();
+                    worst_q = worst_q.max((q - qe).abs() / tol);
+                    net.report(dp, &m.fluid, &mut exact[..n]);
+                    assert!(reports.eval(dp, &mut tab[..n]));
+                    for (a, b) in exact[..n].iter().zip(&tab[..n]) {
+                        worst_part = worst_part.max((a.flow - b.flow).abs() / q_scale);
+                        assert!(b.lift >= 0.0, "{dp}: lift {}", b.lift);
+                    }
+                }
+            }
+            // The three-point acceptance test of an interval is no proof: allow 10x.
+            assert!(worst_q < 10.0, "flow error {worst_q} times the tolerance");
+            assert!(
+                worst_part < 5e-5,
+                "part flow error {worst_part} of full scale"
+            );
+            // Beyond the table: the exact network.
+            assert_eq!(flow(&m, 2e8), net.flow(2e8, &m.fluid));
+        }
     }
 
     #[test]

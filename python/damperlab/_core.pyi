@@ -24,6 +24,8 @@ class DamperModel:
     def outputs(self) -> list[tuple[str, str]]: ...
     @property
     def uses_control(self) -> bool: ...
+    @property
+    def control_channels(self) -> list[tuple[str, str, float, str]]: ...
 
 def linear(
     c_rebound: float,
@@ -88,6 +90,7 @@ def simulate(
     start: int = 0,
     stop: int | None = None,
     max_steps: int | None = None,
+    controls: Sequence[npt.NDArray[np.float64]] | None = None,
 ) -> dict[str, Any]: ...
 
 # --- vehicle (crates/damperlab-py/src/vehicle.rs) ---------------------------------------

@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from damperlab import _core
+from damperlab.control_channels import control_channels, extra_control_arrays
 from damperlab.progress import Progress
 from damperlab.protocols.protocol import Protocol
 from damperlab.protocols.rig import RigLimits
@@ -62,6 +63,7 @@ def run(
     with Progress(n, f"{meta_damper}: {protocol.name}", force=False) as bar:
         bar.enabled = bar.enabled and progress
         u = drive.control if model.uses_control else None
+        extra = extra_control_arrays(model, drive.extra_controls, n)
         for sl in drive.segment_slices:
             res = _core.simulate(
                 model,
@@ -76,6 +78,7 @@ def run(
                 initial_state=state,
                 start=sl.start,
                 stop=sl.stop,
+                controls=extra,
             )
             force[sl] = res["force"]
             for key, values in res["outputs"].items():
@@ -92,6 +95,9 @@ def run(
     }
     if drive.control is not None:
         channels["current"] = Channel("current", "A", drive.control)
+    units = {c.name: c.unit for c in control_channels(model)}
+    for key, values in drive.extra_controls.items():
+        channels[key] = Channel(key, units.get(key, ""), values)
     rig_problems = rig.check_force(float(np.max(np.abs(force)))) if (rig and n) else []
     for key, unit in model.outputs:
         channels[key] = Channel(key, unit, outputs[key])

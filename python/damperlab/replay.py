@@ -12,6 +12,7 @@ import dataclasses
 import numpy as np
 
 from damperlab import _core
+from damperlab.control_channels import extra_control_arrays
 from damperlab.record import Channel, TestRecord
 from damperlab.sheet.loader import BuildSheet
 
@@ -25,7 +26,9 @@ def replay(
     atol: float = 1e-9,
     step: float | None = None,
 ) -> TestRecord:
-    """Runs ``damper`` over the record's time, displacement, velocity (and current)."""
+    """Runs ``damper`` over the record's time, displacement, velocity (and current,
+    and the model's further control channels by name, see
+    :mod:`damperlab.control_channels`)."""
     model = damper.build() if isinstance(damper, BuildSheet) else damper
     for name in ("time", "displacement", "velocity"):
         if name not in record:
@@ -40,6 +43,9 @@ def replay(
                 "channel (give it with --const current=VALUE if it was constant)"
             )
         u = np.ascontiguousarray(record["current"], dtype=float)
+    extra = extra_control_arrays(
+        model, {name: record[name] for name in record.channels}, len(record.time)
+    )
     res = _core.simulate(
         model,
         np.ascontiguousarray(record.time, dtype=float),
@@ -50,6 +56,7 @@ def replay(
         rtol=rtol,
         atol=atol,
         step=step,
+        controls=extra,
     )
     channels = dict(record.channels)
     if "force" in record:

@@ -11,7 +11,7 @@
 use crate::integrators::{
     DormandPrince, OdeSystem, Radau5, Rk4, Solver, SolverError, SolverSettings, SolverStats,
 };
-use crate::model::{DamperModel, ModelInput};
+use crate::model::{ControlTap, DamperModel, ModelInput, MAX_CONTROL_TAPS};
 use std::fmt;
 
 /// The sampled input of a simulation.
@@ -23,8 +23,25 @@ pub struct InputRecord<'a> {
     pub x: &'a [f64],
     /// Velocity, m/s.
     pub v: &'a [f64],
-    /// Control input (valve current, A), if any.
+    /// Control input (valve current, A), if any: channel 0 of the model's
+    /// [`DamperModel::control_channels`].
     pub u: Option<&'a [f64]>,
+    /// Further control channels: channel `k >= 1` is `extra_controls[k - 1]`.
+    /// A channel the record does not give holds the channel's default.
+    pub extra_controls: &'a [&'a [f64]],
+}
+
+impl<'a> InputRecord<'a> {
+    /// A record of motion and (optionally) channel-0 control.
+    pub fn new(t: &'a [f64], x: &'a [f64], v: &'a [f64], u: Option<&'a [f64]>) -> Self {
+        Self {
+            t,
+            x,
+            v,
+            u,
+            extra_controls: &[],
+        }
+    }
 }
 
 /// Which solver integrates a stateful model.
@@ -131,6 +148,22 @@ fn check_record(rec: &InputRecord<'_>) -> Result<(), EngineError> {
                 .unwrap_or_default()
         )));
     }
+    for (k, ch) in rec.extra_controls.iter().enumerate() {
+        if ch.len() != n {
+            return Err(EngineError::Input(format!(
+                "control channel {} has {} samples, time has {n}",
+                k + 1,
+                ch.len()
+            )));
+        }
+        if let Some(i) = ch.iter().position(|v| !v.is_finite()) {
+            return Err(EngineError::Input(format!(
+                "control channel {}[{i}] = {} is not finite",
+                k + 1,
+                ch[i]
+            )));
+        }
+    }
     let channels: [(&str, Option<&[f64]>); 4] = [
         ("time", Some(rec.t)),
         ("displacement", Some(rec.x)),
@@ -180,39 +213,114 @@ fn interp_cursor(tt: &[f64], y: &[f64], t: f64, cursor: &mut usize) -> f64 {
     y[k] + s * (y[k + 1] - y[k])
 }
 
+/// What a model reads of the control channels, checked against the model.
+#[derive(Debug, Clone)]
+struct ControlPlan {
+    /// Control dead time of channel 0, s.
+    delay: f64,
+    /// Default of channel 0 (when the record has no control).
+    default_u: f64,
+    taps: Vec<ControlTap>,
+    /// Default of each tap's channel.
+    tap_defaults: Vec<f64>,
+}
+
+impl ControlPlan {
+    fn of(model: &dyn DamperModel) -> Result<Self, EngineError> {
+        let delay = model.control_delay();
+        if !(delay.is_finite() && delay >= 0.0) {
+            return Err(EngineError::Input(format!(
+                "control delay {delay} s must be finite and >= 0"
+            )));
+        }
+        let channels = model.control_channels();
+        let taps = model.control_taps();
+        if taps.len() > MAX_CONTROL_TAPS {
+            return Err(EngineError::Input(format!(
+                "the {} model reads {} control taps, at most {MAX_CONTROL_TAPS} are supported",
+                model.kind(),
+                taps.len()
+            )));
+        }
+        let mut tap_defaults = Vec::with_capacity(taps.len());
+        for (j, tap) in taps.iter().enumerate() {
+            let Some(ch) = channels.get(tap.channel) else {
+                return Err(EngineError::Input(format!(
+                    "control tap {j} reads channel {}, the {} model has {} channels",
+                    tap.channel,
+                    model.kind(),
+                    channels.len()
+                )));
+            };
+            if !(tap.delay.is_finite() && tap.delay >= 0.0) {
+                return Err(EngineError::Input(format!(
+                    "control tap {j} delay {} s must be finite and >= 0",
+                    tap.delay
+                )));
+            }
+            tap_defaults.push(ch.default);
+        }
+        Ok(Self {
+            delay,
+            default_u: channels.first().map_or(0.0, |c| c.default),
+            taps,
+            tap_defaults,
+        })
+    }
+}
+
 /// Reads the record at sample instants and between them.
 struct Sampler<'r> {
     rec: InputRecord<'r>,
-    /// Control dead time of the model, s.
-    delay: f64,
+    plan: ControlPlan,
     cursor: usize,
     cursor_u: usize,
+    cursor_taps: [usize; MAX_CONTROL_TAPS],
 }
 
 impl<'r> Sampler<'r> {
-    fn new(rec: InputRecord<'r>, delay: f64) -> Self {
+    fn new(rec: InputRecord<'r>, plan: ControlPlan) -> Self {
         Self {
             rec,
-            delay,
+            plan,
             cursor: 0,
             cursor_u: 0,
+            cursor_taps: [0; MAX_CONTROL_TAPS],
         }
     }
 
     #[inline]
     fn control(&mut self, t: f64) -> f64 {
         match self.rec.u {
-            None => 0.0,
-            Some(u) => interp_cursor(self.rec.t, u, t - self.delay, &mut self.cursor_u),
+            None => self.plan.default_u,
+            Some(u) => interp_cursor(self.rec.t, u, t - self.plan.delay, &mut self.cursor_u),
         }
+    }
+
+    /// The control taps at time `t`.
+    #[inline]
+    fn taps(&mut self, t: f64) -> [f64; MAX_CONTROL_TAPS] {
+        let mut out = [0.0; MAX_CONTROL_TAPS];
+        for (j, tap) in self.plan.taps.iter().enumerate() {
+            let data = if tap.channel == 0 {
+                self.rec.u
+            } else {
+                self.rec.extra_controls.get(tap.channel - 1).copied()
+            };
+            out[j] = match data {
+                None => self.plan.tap_defaults[j],
+                Some(u) => interp_cursor(self.rec.t, u, t - tap.delay, &mut self.cursor_taps[j]),
+            };
+        }
+        out
     }
 
     /// The input at sample `i`.
     #[inline]
     fn sample(&mut self, i: usize) -> ModelInput {
         let t = self.rec.t[i];
-        let u = if self.delay == 0.0 {
-            self.rec.u.map_or(0.0, |u| u[i])
+        let u = if self.plan.delay == 0.0 {
+            self.rec.u.map_or(self.plan.default_u, |u| u[i])
         } else {
             self.control(t)
         };
@@ -221,6 +329,7 @@ impl<'r> Sampler<'r> {
             x: self.rec.x[i],
             v: self.rec.v[i],
             u,
+            taps: self.taps(t),
         }
     }
 
@@ -253,12 +362,20 @@ impl<'r> Sampler<'r> {
             + (-2.0 * s3 + 3.0 * s2) * x1
             + (s3 - s2) * h * v1;
         let v = v0 + s * (v1 - v0);
-        let u = if self.delay == 0.0 {
-            self.rec.u.map_or(0.0, |u| u[k] + s * (u[k + 1] - u[k]))
+        let u = if self.plan.delay == 0.0 {
+            self.rec
+                .u
+                .map_or(self.plan.default_u, |u| u[k] + s * (u[k + 1] - u[k]))
         } else {
             self.control(t)
         };
-        ModelInput { t, x, v, u }
+        ModelInput {
+            t,
+            x,
+            v,
+            u,
+            taps: self.taps(t),
+        }
     }
 }
 
@@ -313,12 +430,7 @@ pub fn simulate_range(
             rec.t.len()
         )));
     }
-    let delay = model.control_delay();
-    if !(delay.is_finite() && delay >= 0.0) {
-        return Err(EngineError::Input(format!(
-            "control delay {delay} s must be finite and >= 0"
-        )));
-    }
+    let plan = ControlPlan::of(model)?;
     let n = stop - start;
     let n_out = model.outputs().len();
     let n_states = model.n_states();
@@ -326,7 +438,7 @@ pub fn simulate_range(
     let mut outputs = vec![vec![0.0; n]; n_out];
     let mut buf = vec![0.0; n_out];
     let mut y = vec![0.0; n_states];
-    let mut sampler = Sampler::new(*rec, delay);
+    let mut sampler = Sampler::new(*rec, plan.clone());
     if let Some(y0) = initial_state {
         if y0.len() != n_states {
             return Err(EngineError::Input(format!(
@@ -381,7 +493,7 @@ pub fn simulate_range(
     let mut solver_box = choice.build(&rec.t[start..stop])?;
     let mut sys = Driven {
         model,
-        sampler: Sampler::new(*rec, delay),
+        sampler: Sampler::new(*rec, plan),
     };
     let mut final_state = y.clone();
     let mut observe = |i: usize, yi: &[f64]| {

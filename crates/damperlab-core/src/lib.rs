@@ -22,7 +22,7 @@ pub mod table;
 pub mod vehicle;
 
 pub use engine::{simulate, simulate_range, InputRecord, SimulationOutput, SolverChoice};
-pub use model::{DamperModel, ModelInput};
+pub use model::{ControlChannel, ControlTap, DamperModel, ModelInput, MAX_CONTROL_TAPS};
 pub use param::ParamError;
 
 /// Version of the core crate.

@@ -8,6 +8,43 @@
 
 use crate::engine::SolverChoice;
 
+/// Most control taps a model may read besides `u` (see [`DamperModel::control_taps`]).
+pub const MAX_CONTROL_TAPS: usize = 8;
+
+/// One control value a model reads: a control channel delayed by a dead time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlTap {
+    /// Index into [`DamperModel::control_channels`].
+    pub channel: usize,
+    /// Dead time, s: the tap reads the channel at `t - delay`.
+    pub delay: f64,
+}
+
+/// A control input channel of a model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControlChannel {
+    /// Name, as in records and FMU variables (e.g. `"current"`).
+    pub name: String,
+    /// Unit (e.g. `"A"`, `""` for a valve command).
+    pub unit: String,
+    /// The value when a record or host does not give the channel.
+    pub default: f64,
+    /// What it is, for docs and FMU descriptions.
+    pub description: String,
+}
+
+impl ControlChannel {
+    /// A channel with these fields.
+    pub fn new(name: &str, unit: &str, default: f64, description: &str) -> Self {
+        Self {
+            name: name.to_string(),
+            unit: unit.to_string(),
+            default,
+            description: description.to_string(),
+        }
+    }
+}
+
 /// The imposed motion and control at one instant.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct ModelInput {
@@ -17,8 +54,11 @@ pub struct ModelInput {
     pub x: f64,
     /// Velocity, m/s, positive in extension.
     pub v: f64,
-    /// Control input (valve current, A); 0 for passive models.
+    /// Control input (valve current, A): channel 0 after
+    /// [`DamperModel::control_delay`]; 0 for passive models.
     pub u: f64,
+    /// The values of [`DamperModel::control_taps`], in their order (the rest 0).
+    pub taps: [f64; MAX_CONTROL_TAPS],
 }
 
 /// A damper model built from validated parameters.
@@ -53,6 +93,28 @@ pub trait DamperModel: Send + Sync {
     /// command before the first sample holds the first value).
     fn control_delay(&self) -> f64 {
         0.0
+    }
+
+    /// The control channels the model reads: channel 0 is `u`. By default one
+    /// channel `current` (A, default 0) when [`DamperModel::uses_control`].
+    fn control_channels(&self) -> Vec<ControlChannel> {
+        if self.uses_control() {
+            vec![ControlChannel::new(
+                "current",
+                "A",
+                0.0,
+                "valve current command",
+            )]
+        } else {
+            Vec::new()
+        }
+    }
+
+    /// Further control values the model reads, each a channel at its own dead
+    /// time (at most [`MAX_CONTROL_TAPS`]); they arrive in [`ModelInput::taps`].
+    /// A model with several dead times, or several channels, lists them here.
+    fn control_taps(&self) -> Vec<ControlTap> {
+        Vec::new()
     }
 
     /// Writes the initial state for the first input sample.

@@ -27,6 +27,7 @@ fn linear_force_is_c_times_v() {
             x: &x,
             v: &v,
             u: None,
+            extra_controls: &[],
         },
         &SolverChoice::Auto,
         None,
@@ -58,6 +59,7 @@ fn maxwell_steady_state_matches_complex_stiffness() {
             x: &x,
             v: &v,
             u: None,
+            extra_controls: &[],
         },
         &SolverChoice::DormandPrince(settings),
         None,
@@ -91,6 +93,7 @@ fn range_runs_continue_each_other() {
         x: &x,
         v: &v,
         u: None,
+        extra_controls: &[],
     };
     let s = SolverChoice::Rk4 { h: 1e-4 };
     let whole = simulate(&m, &rec, &s, None).unwrap();
@@ -122,6 +125,7 @@ fn lookup_and_quadrant_through_the_engine() {
             x: &x,
             v: &v,
             u: None,
+            extra_controls: &[],
         },
         &SolverChoice::Auto,
         None,
@@ -149,6 +153,7 @@ fn lookup_and_quadrant_through_the_engine() {
             x: &x,
             v: &v,
             u: None,
+            extra_controls: &[],
         },
         &SolverChoice::Auto,
         None,
@@ -184,6 +189,7 @@ fn control_dead_time_shifts_the_command() {
             x: &x,
             v: &v,
             u: Some(&u),
+            extra_controls: &[],
         },
         &SolverChoice::DormandPrince(settings),
         None,
@@ -212,6 +218,7 @@ fn bad_records_are_refused() {
             x: &z,
             v: &z,
             u: None,
+            extra_controls: &[],
         },
         &SolverChoice::Auto,
         None,
@@ -228,6 +235,7 @@ fn bad_records_are_refused() {
             x: &z,
             v: &z,
             u: None,
+            extra_controls: &[],
         },
         &SolverChoice::Auto,
         None,
@@ -241,6 +249,7 @@ fn bad_records_are_refused() {
             x: &z[..1],
             v: &z[..1],
             u: None,
+            extra_controls: &[],
         },
         0,
         5,
@@ -257,10 +266,128 @@ fn bad_records_are_refused() {
             x: &[],
             v: &[],
             u: None,
+            extra_controls: &[],
         },
         &SolverChoice::Auto,
         None,
     )
     .unwrap();
     assert!(out.force.is_empty());
+}
+
+/// A model that reports its control taps: channel 0 at 3 ms and 0 ms, channel 2
+/// at 1 ms, channel 1 undelayed (force = the first tap).
+struct TapProbe {
+    taps: Vec<damperlab_core::ControlTap>,
+    stateful: bool,
+}
+
+impl damperlab_core::DamperModel for TapProbe {
+    fn kind(&self) -> &'static str {
+        "tap_probe"
+    }
+    fn n_states(&self) -> usize {
+        usize::from(self.stateful)
+    }
+    fn uses_control(&self) -> bool {
+        true
+    }
+    fn control_channels(&self) -> Vec<damperlab_core::ControlChannel> {
+        ["a", "b", "c"]
+            .iter()
+            .enumerate()
+            .map(|(i, n)| damperlab_core::ControlChannel::new(n, "", 10.0 * i as f64, n))
+            .collect()
+    }
+    fn control_taps(&self) -> Vec<damperlab_core::ControlTap> {
+        self.taps.clone()
+    }
+    fn outputs(&self) -> Vec<(String, String)> {
+        (0..self.taps.len())
+            .map(|j| (format!("tap{j}"), String::new()))
+            .collect()
+    }
+    fn derivatives(&self, _i: &damperlab_core::ModelInput, _y: &[f64], dydt: &mut [f64]) {
+        dydt.iter_mut().for_each(|d| *d = 0.0);
+    }
+    fn force(&self, input: &damperlab_core::ModelInput, _y: &[f64], out: &mut [f64]) -> f64 {
+        out.copy_from_slice(&input.taps[..out.len()]);
+        input.taps[0]
+    }
+}
+
+#[test]
+fn control_taps_read_each_channel_at_its_dead_time() {
+    use damperlab_core::ControlTap;
+    let taps = vec![
+        ControlTap {
+            channel: 0,
+            delay: 0.003,
+        },
+        ControlTap {
+            channel: 0,
+            delay: 0.0,
+        },
+        ControlTap {
+            channel: 2,
+            delay: 0.001,
+        },
+        ControlTap {
+            channel: 1,
+            delay: 0.0,
+        },
+    ];
+    let n = 101;
+    let t: Vec<f64> = (0..n).map(|i| i as f64 * 1e-4).collect();
+    let z = vec![0.0; n];
+    let u0: Vec<f64> = t.iter().map(|&t| 2.0 * t).collect();
+    let u2: Vec<f64> = t.iter().map(|&t| -t).collect();
+    for stateful in [false, true] {
+        let m = TapProbe {
+            taps: taps.clone(),
+            stateful,
+        };
+        // Channel 1 missing: its default (10); channel 2 given.
+        let extra: [&[f64]; 2] = [&[], &u2];
+        let rec = InputRecord {
+            t: &t,
+            x: &z,
+            v: &z,
+            u: Some(&u0),
+            extra_controls: &extra[..],
+        };
+        // A given channel must have the record's length.
+        assert!(simulate(&m, &rec, &SolverChoice::Auto, None).is_err());
+        let full_default = vec![10.0; n];
+        let extra: [&[f64]; 2] = [&full_default, &u2];
+        let rec = InputRecord {
+            extra_controls: &extra[..],
+            ..rec
+        };
+        let out = simulate(&m, &rec, &SolverChoice::Auto, None).unwrap();
+        for i in 0..n {
+            let ti = t[i];
+            let held = |tq: f64| tq.max(0.0);
+            assert!((out.outputs[0][i] - 2.0 * held(ti - 0.003)).abs() < 1e-12);
+            assert!((out.outputs[1][i] - 2.0 * ti).abs() < 1e-12);
+            assert!((out.outputs[2][i] + held(ti - 0.001)).abs() < 1e-12);
+            assert_eq!(out.outputs[3][i], 10.0);
+        }
+        // Without channels 1 and 2 they hold their defaults (10, 20).
+        let rec = InputRecord::new(&t, &z, &z, Some(&u0));
+        let out = simulate(&m, &rec, &SolverChoice::Auto, None).unwrap();
+        assert!(out.outputs[2].iter().all(|&v| v == 20.0));
+        assert!(out.outputs[3].iter().all(|&v| v == 10.0));
+    }
+    // A tap on a channel the model does not have is refused.
+    let m = TapProbe {
+        taps: vec![ControlTap {
+            channel: 3,
+            delay: 0.0,
+        }],
+        stateful: false,
+    };
+    let rec = InputRecord::new(&t, &z, &z, Some(&u0));
+    let e = simulate(&m, &rec, &SolverChoice::Auto, None).unwrap_err();
+    assert!(e.to_string().contains("channel 3"), "{e}");
 }

@@ -101,6 +101,7 @@ fn at_rest_the_force_is_the_gas_force_and_the_oil_is_kept() {
             x,
             v: 0.0,
             u: 0.0,
+            ..Default::default()
         };
         let f = m.force(&input, &y, &mut out);
         assert!((f + a_rod * (y[0] - 101_325.0)).abs() < 1e-6 * f.abs());
@@ -131,6 +132,7 @@ fn a_sine_run_keeps_the_oil_and_dissipates_the_loop_area() {
             x: &x,
             v: &v,
             u: None,
+            extra_controls: &[],
         },
         &SolverChoice::Auto,
         None,

@@ -9,8 +9,9 @@
 //! | 1 | `force` | output | N |
 //! | 2 | `displacement` | input | m |
 //! | 3 | `velocity` | input | m/s |
-//! | 4 | `current` | input (models that read a control) | A |
+//! | 4 | control channel 0 (`current` for valve-current models) | input (models that read a control) | its unit |
 //! | 5 | `force_scale` | tunable parameter, default 1 | - |
+//! | 10 + k - 1 | control channel `k >= 1` (e.g. a bypass valve command) | input | its unit |
 //! | 100 + i | the model's i-th named output | output | its unit |
 //!
 //! Across a communication step `[t_k, t_k + H]` the inputs are the straight lines
@@ -18,12 +19,14 @@
 //! derivatives `w'_k` (0 unless the importer set them, FMI 2.0 only), so the
 //! inputs at the step end are `w_k + w'_k H`. Outputs are computed on demand from
 //! the state and the current inputs (direct feedthrough):
-//! `force = force_scale * F(x, v, u(t - T0), y)`.
+//! `force = force_scale * F(x, v, u(t - T0), y)`. A model that reads control
+//! channels at dead times ([`DamperModel::control_taps`]) gets them from a
+//! command history per channel.
 
 use crate::control_history::ControlHistory;
 use crate::stepper::Stepper;
 use damperlab_core::integrators::OdeSystem;
-use damperlab_core::{DamperModel, ModelInput};
+use damperlab_core::{ControlTap, DamperModel, ModelInput, MAX_CONTROL_TAPS};
 
 pub const VR_TIME: u32 = 0;
 pub const VR_FORCE: u32 = 1;
@@ -32,6 +35,10 @@ pub const VR_VELOCITY: u32 = 3;
 pub const VR_CURRENT: u32 = 4;
 pub const VR_FORCE_SCALE: u32 = 5;
 pub const VR_OUTPUT0: u32 = 100;
+/// Value reference of control channel 1 (channel `k >= 1` is `VR_CONTROL1 + k - 1`).
+pub const VR_CONTROL1: u32 = 10;
+/// Most control channels of a model.
+pub const MAX_CHANNELS: usize = 1 + MAX_CONTROL_TAPS;
 
 /// Smallest step the control history is sized for, s (shorter steps on a model
 /// with a dead time may overwrite the oldest command segment, with a warning).
@@ -64,10 +71,11 @@ impl State {
 struct Inputs {
     x: f64,
     v: f64,
-    u: f64,
     dx: f64,
     dv: f64,
-    du: f64,
+    /// Control channels and their derivatives.
+    u: [f64; MAX_CHANNELS],
+    du: [f64; MAX_CHANNELS],
 }
 
 /// Starting values, restored by a reset.
@@ -81,8 +89,9 @@ struct Start {
 pub struct Slave {
     model: Box<dyn DamperModel>,
     pub state: State,
-    uses_control: bool,
-    delay: f64,
+    /// Number of control channels the model reads.
+    n_channels: usize,
+    controls: Controls,
     n_out: usize,
     t: f64,
     t_start: f64,
@@ -92,9 +101,109 @@ pub struct Slave {
     y: Vec<f64>,
     out: Vec<f64>,
     stepper: Stepper,
-    history: ControlHistory,
     /// Whether the state vector holds the initial state for the current inputs.
     state_ready: bool,
+}
+
+/// How the model reads its control channels: channel 0 at a dead time, and taps.
+struct Controls {
+    /// Dead time of channel 0 (`u`), s.
+    delay: f64,
+    taps: Vec<ControlTap>,
+    /// Longest dead time read from each channel, s (0: none).
+    max_delay: [f64; MAX_CHANNELS],
+    /// Command history of each channel (capacity 2 where no dead time is read).
+    history: Vec<ControlHistory>,
+}
+
+impl Controls {
+    fn of(model: &dyn DamperModel) -> Result<(Self, usize), String> {
+        let delay = model.control_delay();
+        if !(delay.is_finite() && delay >= 0.0) {
+            return Err(format!("control delay {delay} s must be finite and >= 0"));
+        }
+        let n_channels = model.control_channels().len();
+        if n_channels > MAX_CHANNELS {
+            return Err(format!(
+                "the model has {n_channels} control channels, at most {MAX_CHANNELS} are supported"
+            ));
+        }
+        let taps = model.control_taps();
+        if taps.len() > MAX_CONTROL_TAPS {
+            return Err(format!(
+                "the model reads {} control taps, at most {MAX_CONTROL_TAPS} are supported",
+                taps.len()
+            ));
+        }
+        let mut max_delay = [0.0; MAX_CHANNELS];
+        max_delay[0] = delay;
+        for (j, tap) in taps.iter().enumerate() {
+            if tap.channel >= n_channels {
+                return Err(format!(
+                    "control tap {j} reads channel {}, the model has {n_channels}",
+                    tap.channel
+                ));
+            }
+            if !(tap.delay.is_finite() && tap.delay >= 0.0) {
+                return Err(format!(
+                    "control tap {j} delay {} s must be finite and >= 0",
+                    tap.delay
+                ));
+            }
+            max_delay[tap.channel] = max_delay[tap.channel].max(tap.delay);
+        }
+        let history = max_delay
+            .iter()
+            .map(|&d| {
+                ControlHistory::new(if d > 0.0 {
+                    ((d / HISTORY_MIN_STEP).ceil() as usize).min(1_000_000) + 64
+                } else {
+                    2
+                })
+            })
+            .collect();
+        Ok((
+            Self {
+                delay,
+                taps,
+                max_delay,
+                history,
+            },
+            n_channels,
+        ))
+    }
+
+    /// Channel `c` at `t - delay` (`t0`: start of the step, `w` its inputs).
+    #[inline]
+    fn channel_at(&self, c: usize, delay: f64, t0: f64, w: &Inputs, t: f64) -> f64 {
+        if delay == 0.0 {
+            w.u[c] + w.du[c] * (t - t0)
+        } else {
+            self.history[c].at(t - delay, w.u[c])
+        }
+    }
+
+    fn clear(&mut self) {
+        self.history.iter_mut().for_each(ControlHistory::clear);
+    }
+
+    /// Records the command segments of the step starting at `t0`.
+    fn push(&mut self, t0: f64, w: &Inputs) {
+        for (c, h) in self.history.iter_mut().enumerate() {
+            let d = self.max_delay[c];
+            if d > 0.0 {
+                h.push(t0, w.u[c], w.du[c], t0 - d);
+            }
+        }
+    }
+
+    fn overflowed(&mut self) -> bool {
+        let mut any = false;
+        for h in &mut self.history {
+            any |= std::mem::take(&mut h.overflowed);
+        }
+        any
+    }
 }
 
 /// The model's equations with the inputs of one communication step.
@@ -102,23 +211,22 @@ struct StepSystem<'a> {
     model: &'a dyn DamperModel,
     t0: f64,
     inputs: Inputs,
-    delay: f64,
-    history: &'a ControlHistory,
+    controls: &'a Controls,
 }
 
 #[inline]
-fn input_at(t0: f64, w: &Inputs, delay: f64, history: &ControlHistory, t: f64) -> ModelInput {
+fn input_at(t0: f64, w: &Inputs, controls: &Controls, t: f64) -> ModelInput {
     let s = t - t0;
-    let u = if delay == 0.0 {
-        w.u + w.du * s
-    } else {
-        history.at(t - delay, w.u)
-    };
+    let mut taps = [0.0; MAX_CONTROL_TAPS];
+    for (v, tap) in taps.iter_mut().zip(&controls.taps) {
+        *v = controls.channel_at(tap.channel, tap.delay, t0, w, t);
+    }
     ModelInput {
         t,
         x: w.x + w.dx * s,
         v: w.v + w.dv * s,
-        u,
+        u: controls.channel_at(0, controls.delay, t0, w, t),
+        taps,
     }
 }
 
@@ -128,12 +236,12 @@ impl OdeSystem for StepSystem<'_> {
     }
 
     fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
-        let input = input_at(self.t0, &self.inputs, self.delay, self.history, t);
+        let input = input_at(self.t0, &self.inputs, self.controls, t);
         self.model.derivatives(&input, y, dydt);
     }
 
     fn jacobian(&mut self, t: f64, y: &[f64], jac: &mut [f64]) -> bool {
-        let input = input_at(self.t0, &self.inputs, self.delay, self.history, t);
+        let input = input_at(self.t0, &self.inputs, self.controls, t);
         self.model.jacobian(&input, y, jac)
     }
 }
@@ -141,27 +249,23 @@ impl OdeSystem for StepSystem<'_> {
 impl Slave {
     /// Sets up an instance for the model: every buffer is allocated here.
     pub fn new(model: Box<dyn DamperModel>) -> Result<Self, String> {
-        let delay = model.control_delay();
-        if !(delay.is_finite() && delay >= 0.0) {
-            return Err(format!("control delay {delay} s must be finite and >= 0"));
-        }
+        let (controls, n_channels) = Controls::of(model.as_ref())?;
         let stepper = Stepper::new(model.as_ref())?;
         let n = model.n_states();
         let n_out = model.outputs().len();
-        let capacity = if delay > 0.0 {
-            ((delay / HISTORY_MIN_STEP).ceil() as usize).min(1_000_000) + 64
-        } else {
-            2
-        };
+        let mut inputs = Inputs::default();
+        for (u, ch) in inputs.u.iter_mut().zip(model.control_channels()) {
+            *u = ch.default;
+        }
         let start = Start {
-            inputs: Inputs::default(),
+            inputs,
             force_scale: 1.0,
         };
         Ok(Self {
-            uses_control: model.uses_control(),
+            n_channels,
+            controls,
             model,
             state: State::Instantiated,
-            delay,
             n_out,
             t: 0.0,
             t_start: 0.0,
@@ -171,7 +275,6 @@ impl Slave {
             y: vec![0.0; n],
             out: vec![0.0; n_out],
             stepper,
-            history: ControlHistory::new(capacity),
             state_ready: false,
         })
     }
@@ -200,7 +303,7 @@ impl Slave {
         self.force_scale = self.start.force_scale;
         self.y.iter_mut().for_each(|v| *v = 0.0);
         self.stepper.reset();
-        self.history.clear();
+        self.controls.clear();
         self.state_ready = false;
     }
 
@@ -214,18 +317,28 @@ impl Slave {
         Ok(())
     }
 
+    /// The control channel a value reference names, if any.
+    fn channel(&self, vr: u32) -> Option<usize> {
+        let c = match vr {
+            VR_CURRENT => 0,
+            _ if (VR_CONTROL1..VR_OUTPUT0).contains(&vr) => (vr - VR_CONTROL1) as usize + 1,
+            _ => return None,
+        };
+        (c < self.n_channels).then_some(c)
+    }
+
     /// Whether a value reference names a variable of this FMU.
     fn known(&self, vr: u32) -> bool {
         matches!(
             vr,
             VR_TIME | VR_FORCE | VR_DISPLACEMENT | VR_VELOCITY | VR_FORCE_SCALE
-        ) || (vr == VR_CURRENT && self.uses_control)
+        ) || self.channel(vr).is_some()
             || (vr >= VR_OUTPUT0 && ((vr - VR_OUTPUT0) as usize) < self.n_out)
     }
 
     fn ensure_initial_state(&mut self) {
         if !self.state_ready {
-            let input = input_at(self.t, &self.inputs, self.delay, &self.history, self.t);
+            let input = input_at(self.t, &self.inputs, &self.controls, self.t);
             self.model.initial_state(&input, &mut self.y);
             self.state_ready = true;
         }
@@ -239,11 +352,13 @@ impl Slave {
 
     /// Reads one variable.
     pub fn get(&mut self, vr: u32) -> Result<f64, String> {
+        if let Some(c) = self.channel(vr) {
+            return Ok(self.inputs.u[c]);
+        }
         match vr {
             VR_TIME => Ok(self.t),
             VR_DISPLACEMENT => Ok(self.inputs.x),
             VR_VELOCITY => Ok(self.inputs.v),
-            VR_CURRENT if self.uses_control => Ok(self.inputs.u),
             VR_FORCE_SCALE => Ok(self.force_scale),
             VR_FORCE => {
                 self.ensure_initial_state();
@@ -261,7 +376,7 @@ impl Slave {
     }
 
     fn evaluate(&mut self) -> f64 {
-        let input = input_at(self.t, &self.inputs, self.delay, &self.history, self.t);
+        let input = input_at(self.t, &self.inputs, &self.controls, self.t);
         self.model.force(&input, &self.y, &mut self.out)
     }
 
@@ -272,11 +387,12 @@ impl Slave {
                 "value {value} for value reference {vr} must be finite"
             ));
         }
-        let slot = match vr {
-            VR_DISPLACEMENT => &mut self.inputs.x,
-            VR_VELOCITY => &mut self.inputs.v,
-            VR_CURRENT if self.uses_control => &mut self.inputs.u,
-            VR_FORCE_SCALE => &mut self.force_scale,
+        let channel = self.channel(vr);
+        let slot = match (vr, channel) {
+            (_, Some(c)) => &mut self.inputs.u[c],
+            (VR_DISPLACEMENT, _) => &mut self.inputs.x,
+            (VR_VELOCITY, _) => &mut self.inputs.v,
+            (VR_FORCE_SCALE, _) => &mut self.force_scale,
             _ if self.known(vr) => {
                 return Err(format!(
                     "value reference {vr} is an output or the time: it cannot be set"
@@ -312,10 +428,10 @@ impl Slave {
                 "input derivative {value} for value reference {vr} must be finite"
             ));
         }
-        match vr {
-            VR_DISPLACEMENT => self.inputs.dx = value,
-            VR_VELOCITY => self.inputs.dv = value,
-            VR_CURRENT if self.uses_control => self.inputs.du = value,
+        match (vr, self.channel(vr)) {
+            (_, Some(c)) => self.inputs.du[c] = value,
+            (VR_DISPLACEMENT, _) => self.inputs.dx = value,
+            (VR_VELOCITY, _) => self.inputs.dv = value,
             _ => return Err(format!("value reference {vr} is not an input of this FMU")),
         }
         Ok(())
@@ -338,29 +454,27 @@ impl Slave {
         self.ensure_initial_state();
         let t0 = self.t;
         let t1 = t0 + h;
-        if self.delay > 0.0 {
-            self.history
-                .push(t0, self.inputs.u, self.inputs.du, t0 - self.delay);
-        }
+        self.controls.push(t0, &self.inputs);
         let mut sys = StepSystem {
             model: self.model.as_ref(),
             t0,
             inputs: self.inputs,
-            delay: self.delay,
-            history: &self.history,
+            controls: &self.controls,
         };
         self.stepper.advance(&mut sys, t0, t1, &mut self.y)?;
         let w = &mut self.inputs;
         w.x += w.dx * h;
         w.v += w.dv * h;
-        w.u += w.du * h;
+        for (u, du) in w.u.iter_mut().zip(&w.du) {
+            *u += du * h;
+        }
         self.t = t1;
         Ok(())
     }
 
     /// Whether the command history overflowed (reported once by the caller).
     pub fn history_overflowed(&mut self) -> bool {
-        std::mem::take(&mut self.history.overflowed)
+        self.controls.overflowed()
     }
 }
 
@@ -403,5 +517,68 @@ mod tests {
         assert!(s.set(VR_VELOCITY, f64::NAN).is_err());
         assert!(s.do_step(1.0, 1e-3).is_err());
         assert!(s.do_step(0.0, -1e-3).is_err());
+    }
+
+    #[test]
+    fn unequal_dead_times_match_the_engine() {
+        // Seed 001 damper A pattern: 4 ms soft-to-hard, 2 ms hard-to-soft dead times,
+        // read by the model as four control taps of the command history.
+        let text = include_str!("../../../examples/dampers/semi_active/cdc_adjustable.toml");
+        let m = build_from_text(text).unwrap().model;
+        assert_eq!(m.control_taps().len(), 4);
+        let mut s = Slave::new(m).unwrap();
+        let h = 1e-3;
+        let n = 200;
+        let t: Vec<f64> = (0..=n).map(|k| k as f64 * h).collect();
+        let v: Vec<f64> = t
+            .iter()
+            .map(|&t| 0.3 * (2.0 * std::f64::consts::PI * 3.0 * t).cos())
+            .collect();
+        let x: Vec<f64> = t
+            .iter()
+            .map(|&t| {
+                0.3 / (2.0 * std::f64::consts::PI * 3.0)
+                    * (2.0 * std::f64::consts::PI * 3.0 * t).sin()
+            })
+            .collect();
+        let u: Vec<f64> = t
+            .iter()
+            .map(|&t| if (0.05..0.12).contains(&t) { 1.6 } else { 0.3 })
+            .collect();
+        s.set(VR_DISPLACEMENT, x[0]).unwrap();
+        s.set(VR_VELOCITY, v[0]).unwrap();
+        s.set(VR_CURRENT, u[0]).unwrap();
+        s.initialize();
+        let mut fmu = vec![s.get(VR_FORCE).unwrap()];
+        for k in 0..n {
+            s.do_step(t[k], h).unwrap();
+            s.set(VR_DISPLACEMENT, x[k + 1]).unwrap();
+            s.set(VR_VELOCITY, v[k + 1]).unwrap();
+            s.set(VR_CURRENT, u[k + 1]).unwrap();
+            fmu.push(s.get(VR_FORCE).unwrap());
+        }
+        let m = build_from_text(text).unwrap().model;
+        // The FMU holds each input over a step with a zero derivative: the same
+        // as the engine on a zero-order-hold record sampled finely.
+        let fine = 20;
+        let tf: Vec<f64> = (0..=n * fine).map(|k| k as f64 * h / fine as f64).collect();
+        let hold = |a: &[f64], tq: f64| a[((tq / h + 1e-9).floor() as usize).min(n)];
+        let xf: Vec<f64> = tf.iter().map(|&tq| hold(&x, tq)).collect();
+        let vf: Vec<f64> = tf.iter().map(|&tq| hold(&v, tq)).collect();
+        let uf: Vec<f64> = tf.iter().map(|&tq| hold(&u, tq)).collect();
+        let rec = damperlab_core::InputRecord::new(&tf, &xf, &vf, Some(&uf));
+        let out = damperlab_core::simulate(
+            m.as_ref(),
+            &rec,
+            &damperlab_core::SolverChoice::Rk4 { h: h / fine as f64 },
+            None,
+        )
+        .unwrap();
+        let scale = out.force.iter().fold(0.0_f64, |a, f| a.max(f.abs()));
+        let mut worst = 0.0_f64;
+        for k in 0..=n {
+            worst = worst.max((fmu[k] - out.force[k * fine]).abs());
+        }
+        assert!(worst < 0.02 * scale, "{worst} of {scale}");
     }
 }

@@ -53,13 +53,16 @@ pub(crate) fn solver_choice(
 }
 
 /// Runs `model` over the sampled record (t in s, x in m, v in m/s, u in A).
+/// `controls` gives the model's further control channels (1, 2, ... of
+/// `model.control_channels`), each as long as `t`; missing ones hold their
+/// default.
 ///
 /// `start`/`stop` restrict the run (and its outputs) to samples `start..stop`
 /// while the whole record stays readable (for control dead times).
 /// Returns a dict: `force` (ndarray, N), `outputs` ({name: ndarray}),
 /// `final_state` (ndarray), `solver` (str) and `stats` (dict of counters).
 #[pyfunction]
-#[pyo3(signature = (model, t, x, v, u=None, solver="auto", rtol=1e-6, atol=1e-9, step=None, initial_state=None, start=0, stop=None, max_steps=None))]
+#[pyo3(signature = (model, t, x, v, u=None, solver="auto", rtol=1e-6, atol=1e-9, step=None, initial_state=None, start=0, stop=None, max_steps=None, controls=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
     py: Python<'py>,
@@ -76,6 +79,7 @@ pub fn simulate<'py>(
     start: usize,
     stop: Option<usize>,
     max_steps: Option<u64>,
+    controls: Option<Vec<PyReadonlyArray1<'py, f64>>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let choice = solver_choice(solver, rtol, atol, step, max_steps, None)?;
     let t = t.as_slice()?;
@@ -85,8 +89,28 @@ pub fn simulate<'py>(
         Some(a) => Some(a.as_slice()?),
         None => None,
     };
+    let controls = controls.unwrap_or_default();
+    let n_channels = model.inner.control_channels().len();
+    if controls.len() + 1 > n_channels.max(1) {
+        return Err(SimulationError::new_err(format!(
+            "controls: {} further control channels given, the {} model reads {}",
+            controls.len(),
+            model.inner.kind(),
+            n_channels.saturating_sub(1)
+        )));
+    }
+    let extra: Vec<&[f64]> = controls
+        .iter()
+        .map(|a| a.as_slice())
+        .collect::<Result<_, _>>()?;
     let m = model.inner.clone();
-    let rec = InputRecord { t, x, v, u };
+    let rec = InputRecord {
+        t,
+        x,
+        v,
+        u,
+        extra_controls: &extra,
+    };
     let stop = stop.unwrap_or(t.len());
     let result: Result<SimulationOutput, String> = py.detach(|| {
         std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {

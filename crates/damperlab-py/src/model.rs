@@ -43,6 +43,17 @@ impl DamperModel {
         self.inner.uses_control()
     }
 
+    /// The control channels as (name, unit, default, description) tuples;
+    /// channel 0 is `u` of `simulate`, the others its `controls`.
+    #[getter]
+    fn control_channels(&self) -> Vec<(String, String, f64, String)> {
+        self.inner
+            .control_channels()
+            .into_iter()
+            .map(|c| (c.name, c.unit, c.default, c.description))
+            .collect()
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "DamperModel(kind='{}', n_states={})",

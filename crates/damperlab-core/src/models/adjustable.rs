@@ -14,28 +14,28 @@
 //! 3. **Friction** `F_T·tanh(v / v_s)` (the signum of the seed, smoothed).
 //! 4. **Response time**: the effective current `i_e` (the state) follows the
 //!    valve command `u` after a dead time `T0` through a first-order lag `Tz`,
-//!    `di_e/dt = (u(t - T0) - i_e) / Tz`, with four `(T0, Tz)` pairs: rebound /
+//!    `di_e/dt = (u_T0 - i_e) / Tz`, with four `(T0, Tz)` pairs: rebound /
 //!    compression (sign of `v`, `v > 0` rebound) × soft-to-hard / hard-to-soft
-//!    (sign of `u(t - T0) - i_e`, mapped to "harder" by whether the static
-//!    characteristic's force magnitude grows with current in that direction).
-//!    The switch between the rising- and falling-command pairs is smoothed,
-//!    weight `½(1 + tanh((u - i_e)/SWITCH_BAND))` with `SWITCH_BAND = 1e-4 A`: a
-//!    hard switch chatters where `i_e` meets `u` and stalls adaptive solvers.
+//!    (whether the command rises or falls, mapped to "harder" by whether the
+//!    static characteristic's force magnitude grows with current in that
+//!    direction). The switch between the rising- and falling-command lags is
+//!    smoothed, weight `½(1 + tanh((u_T0 - i_e)/SWITCH_BAND))` with
+//!    `SWITCH_BAND = 1e-4 A`: a hard switch chatters where `i_e` meets `u_T0`.
 //!
-//! **Dead times.** The engine delays the command by one constant
-//! ([`DamperModel::control_delay`]), here the smallest of the four dead times
-//! `T0_min`. A pair whose dead time is longer gets the extra `ΔT = T0 - T0_min`
-//! from an internal three-stage cascade of first-order lags (time constant
-//! `ΔT/3` each) on the delayed command, an Erlang approximation of a pure delay
-//! with the same mean delay (extra delays under 10 µs count as none): the
-//! model's states are continuous, so it keeps no
-//! command history of its own. When all four dead times are equal (or the
-//! extra delays are zero) the response is exact: after a command step at
-//! `t_s`, at constant velocity the force reaches 5 % and 90 % of its change at
-//! `t_s + T0 + Tz·ln(1/0.95)` and `t_s + T0 + Tz·ln 10`.
+//! **Dead times.** Each pair's dead time is exact: the engine gives the model
+//! the command at each of the four dead times ([`DamperModel::control_taps`]).
+//! In the direction of motion, with `u_r = u(t − T0_rise)` and
+//! `u_f = u(t − T0_fall)` of that direction's rising- and falling-command pairs,
+//! the delayed command is `u_T0 = max(u_r, u_f)` when `T0_rise <= T0_fall` and
+//! `min(u_r, u_f)` otherwise: a rise of the command reaches the valve after
+//! `T0_rise`, a fall after `T0_fall` (exact for steps further apart than the
+//! difference of the two dead times). After a command step at `t_s`, at
+//! constant velocity the force reaches 5 % and 90 % of its change at
+//! `t_s + T0 + Tz·ln(1/0.95)` and `t_s + T0 + Tz·ln 10` of the pair the step
+//! selects.
 //! Without a response-time module the effective current is the command itself.
 
-use crate::model::{DamperModel, ModelInput};
+use crate::model::{ControlTap, DamperModel, ModelInput};
 use crate::param::{finite, non_negative, positive, ParamError};
 use crate::table::Table1D;
 
@@ -48,10 +48,6 @@ pub const SOFT_TO_HARD: usize = 0;
 /// Index of hard-to-soft switching.
 pub const HARD_TO_SOFT: usize = 1;
 
-/// Number of lag stages approximating an extra dead time.
-const DELAY_STAGES: usize = 3;
-/// Extra dead times shorter than this (s) are treated as zero.
-pub const MIN_EXTRA_DELAY: f64 = 1e-5;
 /// Width of the smooth switch between the rising- and falling-command pairs, A.
 pub const SWITCH_BAND: f64 = 1e-4;
 
@@ -247,14 +243,6 @@ impl ResponseTime {
         }
         Ok(Self { pairs })
     }
-
-    fn min_dead_time(&self) -> f64 {
-        self.pairs
-            .iter()
-            .flatten()
-            .map(|p| p.0)
-            .fold(f64::INFINITY, f64::min)
-    }
 }
 
 /// Validated parameters of the model.
@@ -289,20 +277,18 @@ impl AdjustableParams {
     }
 }
 
-/// The model. States: the effective current, then (when some dead times differ)
-/// the three stages of the extra-delay cascade.
+/// The model. State: the effective current (with a response-time module).
 #[derive(Debug, Clone)]
 pub struct AdjustableDamper {
     p: AdjustableParams,
     /// Whether a rising current hardens rebound / compression.
     harder_rising: [bool; 2],
-    /// Engine dead time, s.
-    delay: f64,
-    /// Extra dead time per pair, s.
-    extra: [[f64; 2]; 2],
-    /// Cascade time constant when the selected pair has no extra delay, s.
-    idle_stage: f64,
-    cascade: bool,
+}
+
+/// The control tap of pair `(direction, switching)`.
+#[inline]
+fn tap_index(direction: usize, switching: usize) -> usize {
+    2 * direction + switching
 }
 
 impl AdjustableDamper {
@@ -312,33 +298,24 @@ impl AdjustableDamper {
             p.static_characteristic.harder_with_current(REBOUND),
             p.static_characteristic.harder_with_current(COMPRESSION),
         ];
-        let (delay, extra, idle_stage, cascade) = match &p.response {
-            None => (0.0, [[0.0; 2]; 2], 0.0, false),
-            Some(r) => {
-                let d0 = r.min_dead_time();
-                // Extra delays below MIN_EXTRA_DELAY count as none (a cascade of
-                // stages that short would be needlessly stiff).
-                let extra = r.pairs.map(|row| {
-                    row.map(|(t0, _)| {
-                        if t0 - d0 < MIN_EXTRA_DELAY {
-                            0.0
-                        } else {
-                            t0 - d0
-                        }
-                    })
-                });
-                let dmax = extra.iter().flatten().fold(0.0_f64, |a, &b| a.max(b));
-                (d0, extra, dmax / DELAY_STAGES as f64, dmax > 0.0)
-            }
+        Self { p, harder_rising }
+    }
+
+    /// The delayed command `u_T0` the valve sees in the direction of `v`, from
+    /// the four delayed commands `taps`, and the `(T_z rise, T_z fall)` lags.
+    #[inline]
+    fn delayed_command(&self, r: &ResponseTime, v: f64, taps: &[f64]) -> (f64, f64, f64) {
+        let (d, s_rise) = self.pair_index(v, true);
+        let (_, s_fall) = self.pair_index(v, false);
+        let (t0_r, tz_r) = r.pairs[d][s_rise];
+        let (t0_f, tz_f) = r.pairs[d][s_fall];
+        let (u_r, u_f) = (taps[tap_index(d, s_rise)], taps[tap_index(d, s_fall)]);
+        let u = if t0_r <= t0_f {
+            u_r.max(u_f)
+        } else {
+            u_r.min(u_f)
         };
-        Self {
-            p,
-            harder_rising,
-            delay,
-            extra,
-            idle_stage,
-            cascade,
-        }
+        (u, tz_r, tz_f)
     }
 
     /// The parameters.
@@ -373,24 +350,15 @@ impl DamperModel for AdjustableDamper {
     }
 
     fn n_states(&self) -> usize {
-        match (&self.p.response, self.cascade) {
-            (None, _) => 0,
-            (Some(_), false) => 1,
-            (Some(_), true) => 1 + DELAY_STAGES,
-        }
+        usize::from(self.p.response.is_some())
     }
 
     fn state_names(&self) -> Vec<String> {
-        let mut names = Vec::new();
         if self.p.response.is_some() {
-            names.push("effective_current".to_string());
+            vec!["effective_current".to_string()]
+        } else {
+            Vec::new()
         }
-        if self.cascade {
-            for k in 1..=DELAY_STAGES {
-                names.push(format!("delay_stage_{k}"));
-            }
-        }
-        names
     }
 
     fn outputs(&self) -> Vec<(String, String)> {
@@ -404,13 +372,26 @@ impl DamperModel for AdjustableDamper {
         true
     }
 
-    fn control_delay(&self) -> f64 {
-        self.delay
+    fn control_taps(&self) -> Vec<ControlTap> {
+        let Some(r) = &self.p.response else {
+            return Vec::new();
+        };
+        let mut taps = Vec::with_capacity(4);
+        for d in [REBOUND, COMPRESSION] {
+            for s in [SOFT_TO_HARD, HARD_TO_SOFT] {
+                debug_assert_eq!(taps.len(), tap_index(d, s));
+                taps.push(ControlTap {
+                    channel: 0,
+                    delay: r.pairs[d][s].0,
+                });
+            }
+        }
+        taps
     }
 
     fn initial_state(&self, input: &ModelInput, y: &mut [f64]) {
-        for s in y.iter_mut() {
-            *s = input.u;
+        if let Some(r) = &self.p.response {
+            y[0] = self.delayed_command(r, input.v, &input.taps).0;
         }
     }
 
@@ -419,38 +400,11 @@ impl DamperModel for AdjustableDamper {
             return;
         };
         let i_e = y[0];
-        // Weight of the rising-command pair: a smooth switch over SWITCH_BAND (a hard
+        let (u, tz_r, tz_f) = self.delayed_command(r, input.v, &input.taps);
+        // Weight of the rising-command lag: a smooth switch over SWITCH_BAND (a hard
         // switch on sign(u - i_e) chatters where i_e meets u).
-        let w = 0.5 * (1.0 + ((input.u - i_e) / SWITCH_BAND).tanh());
-        let (d, s_rise) = self.pair_index(input.v, true);
-        let (_, s_fall) = self.pair_index(input.v, false);
-        let (tz_r, tz_f) = (r.pairs[d][s_rise].1, r.pairs[d][s_fall].1);
-        if !self.cascade {
-            dydt[0] = (input.u - i_e) * (w / tz_r + (1.0 - w) / tz_f);
-            return;
-        }
-        let (ex_r, ex_f) = (self.extra[d][s_rise], self.extra[d][s_fall]);
-        let stage = |extra: f64| {
-            if extra > 0.0 {
-                extra / DELAY_STAGES as f64
-            } else {
-                self.idle_stage
-            }
-        };
-        let rate = w / stage(ex_r) + (1.0 - w) / stage(ex_f);
-        let mut prev = input.u;
-        for k in 0..DELAY_STAGES {
-            dydt[1 + k] = (prev - y[1 + k]) * rate;
-            prev = y[1 + k];
-        }
-        let target = |extra: f64| {
-            if extra > 0.0 {
-                y[DELAY_STAGES]
-            } else {
-                input.u
-            }
-        };
-        dydt[0] = w * (target(ex_r) - i_e) / tz_r + (1.0 - w) * (target(ex_f) - i_e) / tz_f;
+        let w = 0.5 * (1.0 + ((u - i_e) / SWITCH_BAND).tanh());
+        dydt[0] = (u - i_e) * (w / tz_r + (1.0 - w) / tz_f);
     }
 
     fn force(&self, input: &ModelInput, y: &[f64], outputs: &mut [f64]) -> f64 {
@@ -505,7 +459,13 @@ mod tests {
             let direct =
                 fm * k + (100.0 - 30.0 * i) * z + 2000.0 * x + 25.0 * (v / 0.01_f64).tanh();
             let mut out = [0.0; 2];
-            let input = ModelInput { t: 0.0, x, v, u: i };
+            let input = ModelInput {
+                t: 0.0,
+                x,
+                v,
+                u: i,
+                ..Default::default()
+            };
             let f = m.force(&input, &[], &mut out);
             assert!(
                 (f - direct).abs() < 1e-9 * direct.abs().max(1.0),
@@ -565,6 +525,7 @@ mod tests {
             x: &x,
             v: &v,
             u: Some(&u),
+            extra_controls: &[],
         };
         let out = simulate(&m, &rec, &SolverChoice::Rk4 { h: 1e-5 }, None).unwrap();
         let (f0, f1) = (out.force[0], out.force[n - 1]);
@@ -580,35 +541,51 @@ mod tests {
     }
 
     #[test]
-    fn longer_dead_time_is_delayed_by_the_cascade() {
-        // Soft-to-hard dead time 4 ms, hard-to-soft 2 ms (seed 001, damper A).
+    fn each_pair_has_its_own_exact_dead_time() {
+        // Soft-to-hard dead time 4 ms, hard-to-soft 2 ms (seed 001, damper A),
+        // and other lags in compression.
         let pairs = [
             [(0.004, 0.005), (0.002, 0.003)],
-            [(0.004, 0.005), (0.002, 0.003)],
+            [(0.006, 0.002), (0.001, 0.004)],
         ];
         let m = model(Some(ResponseTime::new(pairs).unwrap()));
-        assert!((m.control_delay() - 0.002).abs() < 1e-15);
-        assert_eq!(m.n_states(), 4);
-        let n = 20001;
+        assert_eq!(m.control_delay(), 0.0);
+        assert_eq!(m.n_states(), 1);
+        assert_eq!(m.control_taps().len(), 4);
+        let n = 30001;
         let t: Vec<f64> = (0..n).map(|i| i as f64 * 1e-5).collect();
         let x = vec![0.0; n];
-        let v = vec![0.3; n];
-        // Falling current hardens this valve: soft-to-hard, T0 = 4 ms.
-        let u: Vec<f64> = t
-            .iter()
-            .map(|&ti| if ti < 0.05 { 1.0 } else { 0.0 })
-            .collect();
-        let rec = InputRecord {
-            t: &t,
-            x: &x,
-            v: &v,
-            u: Some(&u),
-        };
-        let out = simulate(&m, &rec, &SolverChoice::Rk4 { h: 1e-5 }, None).unwrap();
-        let (f0, f1) = (out.force[0], out.force[n - 1]);
-        let t90 = crossing(&t, &out.force, f0 + 0.9 * (f1 - f0)) - 0.05;
-        let t90_exact = 0.004 + 0.005 * 10f64.ln();
-        // Erlang approximation of the extra 2 ms: within 1 ms at 90 %.
-        assert!((t90 - t90_exact).abs() < 1e-3, "{t90} vs {t90_exact}");
+        for (v0, dir) in [(0.3, REBOUND), (-0.3, COMPRESSION)] {
+            let v = vec![v0; n];
+            // The command falls at 0.05 s and rises again at 0.2 s.
+            let u: Vec<f64> = t
+                .iter()
+                .map(|&ti| if (0.05..0.2).contains(&ti) { 0.0 } else { 1.0 })
+                .collect();
+            let rec = InputRecord::new(&t, &x, &v, Some(&u));
+            let out = simulate(&m, &rec, &SolverChoice::Rk4 { h: 1e-5 }, None).unwrap();
+            let f_hi = out.force[0];
+            let i_lo = t.iter().position(|&ti| ti >= 0.199).unwrap();
+            let f_lo = out.force[i_lo];
+            for (t_s, from, to, rising) in [(0.05, f_hi, f_lo, false), (0.2, f_lo, f_hi, true)] {
+                let (_, sw) = m.pair_index(v0, rising);
+                let (t0, tz) = pairs[dir][sw];
+                let i0 = t.iter().position(|&ti| ti >= t_s).unwrap();
+                let seg_t = &t[i0..i0 + 10000];
+                let seg_f = &out.force[i0..i0 + 10000];
+                let t5 = crossing(seg_t, seg_f, from + 0.05 * (to - from)) - t_s;
+                let t90 = crossing(seg_t, seg_f, from + 0.9 * (to - from)) - t_s;
+                let t5_exact = t0 + tz * (1.0_f64 / 0.95).ln();
+                let t90_exact = t0 + tz * 10f64.ln();
+                assert!(
+                    (t5 - t5_exact).abs() < 2e-5,
+                    "{v0} {t_s}: {t5} vs {t5_exact}"
+                );
+                assert!(
+                    (t90 - t90_exact).abs() < 2e-5,
+                    "{v0} {t_s}: {t90} vs {t90_exact}"
+                );
+            }
+        }
     }
 }

@@ -205,6 +205,7 @@ mod tests {
             x,
             v,
             u: cmd,
+            ..Default::default()
         };
         let mut d = [0.0; 3];
         m.derivatives(&input, &[z, yv, u], &mut d);
@@ -230,6 +231,7 @@ mod tests {
                 x: &x,
                 v: &v,
                 u: Some(&u),
+                extra_controls: &[],
             };
             let out = simulate(&m, &rec, &SolverChoice::Auto, None).unwrap();
             out.force[n / 2..]

@@ -871,11 +871,31 @@ mod tests {
         }
         fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
             let (x, v) = (self.stroke)(t);
-            self.m.derivatives(&ModelInput { t, x, v, u: 0.0 }, y, dydt);
+            self.m.derivatives(
+                &ModelInput {
+                    t,
+                    x,
+                    v,
+                    u: 0.0,
+                    ..Default::default()
+                },
+                y,
+                dydt,
+            );
         }
         fn jacobian(&mut self, t: f64, y: &[f64], jac: &mut [f64]) -> bool {
             let (x, v) = (self.stroke)(t);
-            self.m.jacobian(&ModelInput { t, x, v, u: 0.0 }, y, jac)
+            self.m.jacobian(
+                &ModelInput {
+                    t,
+                    x,
+                    v,
+                    u: 0.0,
+                    ..Default::default()
+                },
+                y,
+                jac,
+            )
         }
     }
 
@@ -904,6 +924,7 @@ mod tests {
                 x: x0,
                 v: v0,
                 u: 0.0,
+                ..Default::default()
             },
             &mut y0,
         );
@@ -937,6 +958,7 @@ mod tests {
                     x,
                     v,
                     u: 0.0,
+                    ..Default::default()
                 },
                 &ys[i],
                 &mut r.out[i],
@@ -982,6 +1004,7 @@ mod tests {
                 x,
                 v,
                 u: 0.0,
+                ..Default::default()
             };
             let mut jac = [0.0; 16];
             assert!(m.jacobian(&input, &y, &mut jac));
@@ -1258,6 +1281,7 @@ mod tests {
                 x: 0.0,
                 v: 1.0,
                 u: 0.0,
+                ..Default::default()
             },
             &y,
             &mut out,
@@ -1283,6 +1307,7 @@ mod tests {
                 x: &direct.x,
                 v: &direct.v,
                 u: None,
+                extra_controls: &[],
             },
             &SolverChoice::Auto,
             None,

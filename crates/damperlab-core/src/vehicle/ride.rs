@@ -36,7 +36,7 @@ use super::network::{DamperKind, Vehicle};
 use super::road::Profile;
 use crate::engine::{EngineError, SolverChoice};
 use crate::integrators::{OdeSystem, SolverError, SolverStats};
-use crate::model::{DamperModel, ModelInput};
+use crate::model::{DamperModel, ModelInput, MAX_CONTROL_TAPS};
 
 /// Default RK4 step of [`SolverChoice::Auto`], s. On the 8-DOF truck with
 /// four quadrant-model dampers on a class B road at 80 km/h, the RMS seat and
@@ -260,6 +260,10 @@ struct PlantDamper<'v> {
     ratio: f64,
     control: Option<&'v super::network::Control>,
     delay: f64,
+    /// The model's control taps: `(delay, Some(default))` for a channel other
+    /// than 0 (which holds its default in a vehicle), `(delay, None)` for
+    /// channel 0 (the controller's signal).
+    taps: Vec<(f64, Option<f64>)>,
     f0: f64,
     offset: usize,
     n_states: usize,
@@ -270,6 +274,25 @@ struct PlantDamper<'v> {
 }
 
 /// The vehicle's equations, read-only; scratch buffers are passed in.
+impl PlantDamper<'_> {
+    /// The model input at time `t`, stroke `x`, velocity `v`.
+    #[inline]
+    fn input(&self, t: f64, x: f64, v: f64) -> ModelInput {
+        let at = |dt: f64| self.control.map_or(0.0, |c| c.at(t - dt));
+        let mut taps = [0.0; MAX_CONTROL_TAPS];
+        for (slot, &(dt, default)) in taps.iter_mut().zip(&self.taps) {
+            *slot = default.unwrap_or_else(|| at(dt));
+        }
+        ModelInput {
+            t,
+            x,
+            v,
+            u: at(self.delay),
+            taps,
+        }
+    }
+}
+
 struct Plant<'v> {
     n: usize,
     inv_mass: Vec<f64>,
@@ -312,6 +335,7 @@ impl<'v> Plant<'v> {
                         ratio: 1.0,
                         control: None,
                         delay: 0.0,
+                        taps: Vec::new(),
                         f0: 0.0,
                         offset,
                         n_states: 0,
@@ -326,30 +350,38 @@ impl<'v> Plant<'v> {
                         let m: &dyn DamperModel = model.as_ref();
                         let ns = m.n_states();
                         let delay = m.control_delay().max(0.0);
-                        let input = ModelInput {
-                            t: t0,
-                            x: 0.0,
-                            v: 0.0,
-                            u: control.at(t0 - delay),
-                        };
-                        let mut y0 = vec![0.0; ns];
-                        m.initial_state(&input, &mut y0);
-                        let mut outs = vec![0.0; m.outputs().len()];
-                        n_out_max = n_out_max.max(outs.len());
-                        let f0 = m.force(&input, &y0, &mut outs);
-                        let pd = PlantDamper {
+                        let channels = m.control_channels();
+                        let taps = m
+                            .control_taps()
+                            .iter()
+                            .take(MAX_CONTROL_TAPS)
+                            .map(|tap| {
+                                let default = (tap.channel != 0)
+                                    .then(|| channels.get(tap.channel).map_or(0.0, |c| c.default));
+                                (tap.delay.max(0.0), default)
+                            })
+                            .collect();
+                        let mut pd = PlantDamper {
                             lever,
                             model: Some(m),
                             c: 0.0,
                             ratio: *ratio,
                             control: Some(control),
                             delay,
-                            f0: if f0.is_finite() { f0 } else { 0.0 },
+                            taps,
+                            f0: 0.0,
                             offset,
                             n_states: ns,
                             k_par: 0.0,
                             c_par: 0.0,
                         };
+                        let input = pd.input(t0, 0.0, 0.0);
+                        let mut y0 = vec![0.0; ns];
+                        m.initial_state(&input, &mut y0);
+                        let mut outs = vec![0.0; m.outputs().len()];
+                        n_out_max = n_out_max.max(outs.len());
+                        let f0 = m.force(&input, &y0, &mut outs);
+                        pd.f0 = if f0.is_finite() { f0 } else { 0.0 };
                         offset += ns;
                         pd
                     }
@@ -399,12 +431,7 @@ impl<'v> Plant<'v> {
         let mut y = vec![0.0; self.dim];
         for d in &self.dampers {
             if let Some(m) = d.model {
-                let input = ModelInput {
-                    t: t0,
-                    x: 0.0,
-                    v: 0.0,
-                    u: d.control.map_or(0.0, |c| c.at(t0 - d.delay)),
-                };
+                let input = d.input(t0, 0.0, 0.0);
                 m.initial_state(&input, &mut y[d.offset..d.offset + d.n_states]);
             }
         }
@@ -459,12 +486,7 @@ impl<'v> Plant<'v> {
             let f = match d.model {
                 None => d.c * v,
                 Some(m) => {
-                    let input = ModelInput {
-                        t,
-                        x,
-                        v,
-                        u: d.control.map_or(0.0, |c| c.at(t - d.delay)),
-                    };
+                    let input = d.input(t, x, v);
                     let ys = &y[d.offset..d.offset + d.n_states];
                     if d.n_states > 0 {
                         m.derivatives(&input, ys, &mut dydt[d.offset..d.offset + d.n_states]);

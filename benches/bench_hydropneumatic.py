@@ -2,8 +2,12 @@
 
 - the incremental compression test (seed 003 section 4: 3 steps down, 3 up, valve 3
   closed on the ramps and the first hold, open in the second), through the virtual bench;
-- a 60 s random stroke (band-limited 0.2-8 Hz, 6 mm rms, 1 kHz) with valve 3 switched
-  every 1.5 s, through the Rust engine.
+- a 60 s random stroke (band-limited 0.2-8 Hz, 6 mm rms, 1 kHz) through the Rust engine,
+  with valve 3 switched every 1.5 s (bypass valves at the sheet's setting), and with all
+  three valves switching (bypass valves 1 and 2 also, every 1.1 s and 0.7 s: spring and
+  damping changing as a semi-active controller would). Each switch costs the adaptive
+  solver some 400 right-hand-side evaluations (the progress rate jumps when the command
+  crosses 0.5 and when the valve is fully open or closed).
 
 Target: at least 500 times real time.
 """
@@ -34,7 +38,8 @@ def best_of(fn, repeats: int = 3) -> float:
 
 
 def random_stroke(duration: float = 60.0, fs: float = 1000.0, rms: float = 0.006, seed: int = 0):
-    """Periodic band-limited random displacement, its exact velocity and a valve command."""
+    """Periodic band-limited random displacement, its exact velocity, the valve 3 command
+    and the bypass valve commands (channels 1 and 2)."""
     n = int(duration * fs)
     t = np.arange(n) / fs
     f = np.fft.rfftfreq(n, 1 / fs)
@@ -45,7 +50,8 @@ def random_stroke(duration: float = 60.0, fs: float = 1000.0, rms: float = 0.006
     scale = rms / np.std(x)
     x, v = x * scale, np.fft.irfft(vspec, n) * scale
     u = (np.floor(t / 1.5) % 2).astype(float)
-    return t, x - x[0], v, u
+    bypass = [1.0 - (np.floor(t / period) % 2) for period in (1.1, 0.7)]
+    return t, x - x[0], v, u, bypass
 
 
 def run(machine: str) -> list[dict]:
@@ -62,16 +68,21 @@ def run(machine: str) -> list[dict]:
             "machine": machine,
         }
     ]
-    t, x, v, u = random_stroke()
-    wall = best_of(lambda: _core.simulate(model, t, x, v, u))
-    rows.append(
-        {
-            "name": "hydropneumatic 60 s random stroke, valve 3 switching",
-            "value": float(t[-1] - t[0] + (t[1] - t[0])) / wall,
-            "unit": "simulated s / wall s",
-            "machine": machine,
-        }
-    )
+    t, x, v, u, bypass = random_stroke()
+    duration = float(t[-1] - t[0] + (t[1] - t[0]))
+    for name, controls in (
+        ("valve 3 switching", None),
+        ("all three valves switching", bypass),
+    ):
+        wall = best_of(lambda c=controls: _core.simulate(model, t, x, v, u, controls=c))
+        rows.append(
+            {
+                "name": f"hydropneumatic 60 s random stroke, {name}",
+                "value": duration / wall,
+                "unit": "simulated s / wall s",
+                "machine": machine,
+            }
+        )
     return rows
 
 

@@ -27,8 +27,8 @@ def run(
     protocol: Protocol,
     *,
     solver: str = "auto",
-    rtol: float = 1e-6,
-    atol: float = 1e-9,
+    rtol: float | None = None,
+    atol: float | None = None,
     step: float | None = None,
     progress: bool = True,
     name: str | None = None,
@@ -39,8 +39,10 @@ def run(
     Args:
         damper: a build sheet or a built core model.
         protocol: the protocol.
-        solver: ``"auto"``, ``"rk4"`` or ``"dopri5"`` (models with states only).
-        rtol, atol: tolerances of the adaptive solver.
+        solver: ``"auto"`` (the model's own), ``"rk4"``, ``"dopri5"`` or ``"radau5"``
+            (models with states only).
+        rtol, atol: tolerances of the adaptive solver (default: the model's own with
+            ``"auto"``, else 1e-6 and 1e-9).
         step: RK4 step, or the largest Dormand-Prince step, s.
         progress: show a progress bar on stderr when it is a terminal.
         name: damper name for the metadata (default: the sheet's name).

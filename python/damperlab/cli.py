@@ -239,6 +239,9 @@ def cmd_protocol(args: argparse.Namespace) -> int:
     if drive.control is not None:
         cols.append(drive.control)
         head.append("current[A]")
+    for name, values in drive.extra_controls.items():
+        cols.append(values)
+        head.append(f"{name}[-]")
     data = np.column_stack(cols)
 
     def write(f) -> None:

@@ -12,7 +12,7 @@ import dataclasses
 import numpy as np
 
 from damperlab import _core
-from damperlab.control_channels import extra_control_arrays
+from damperlab.control_channels import control_channels, extra_control_arrays
 from damperlab.record import Channel, TestRecord
 from damperlab.sheet.loader import BuildSheet
 
@@ -22,8 +22,8 @@ def replay(
     record: TestRecord,
     *,
     solver: str = "auto",
-    rtol: float = 1e-6,
-    atol: float = 1e-9,
+    rtol: float | None = None,
+    atol: float | None = None,
     step: float | None = None,
 ) -> TestRecord:
     """Runs ``damper`` over the record's time, displacement, velocity (and current,
@@ -37,12 +37,16 @@ def replay(
             )
     u = None
     if model.uses_control:
-        if "current" not in record:
+        first = control_channels(model)[0]
+        name = "current" if "current" in record else first.name
+        if name not in record:
+            what = "the valve current" if first.name == "current" else f"'{first.name}'"
             raise ValueError(
-                f"the {model.kind} model reads the valve current: the record needs a 'current' "
-                "channel (give it with --const current=VALUE if it was constant)"
+                f"the {model.kind} model reads {what} ({first.description}): the record "
+                f"needs a 'current' channel (give it with --const current=VALUE if it was "
+                "constant)"
             )
-        u = np.ascontiguousarray(record["current"], dtype=float)
+        u = np.ascontiguousarray(record[name], dtype=float)
     extra = extra_control_arrays(
         model, {name: record[name] for name in record.channels}, len(record.time)
     )

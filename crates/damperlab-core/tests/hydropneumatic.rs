@@ -1,11 +1,12 @@
 //! The seed 003 hydropneumatic unit: gas laws, spring rates, the flow-split
-//! constraint, the displacement check and the valve switching schedule.
+//! constraint, the displacement check and the valve switching schedule of all
+//! three valves (valve 3 on channel 0, bypass valves 1 and 2 on channels 1 and 2).
 #![allow(clippy::needless_range_loop)]
 
 use damperlab_core::engine::{simulate, InputRecord, SimulationOutput, SolverChoice};
 use damperlab_core::integrators::SolverSettings;
 use damperlab_core::models::{DamperCurve, Hydropneumatic, HydropneumaticParams, ResponseParabola};
-use damperlab_core::DamperModel;
+use damperlab_core::{ControlTap, DamperModel};
 
 const AREA: f64 = 1.934e-3;
 const PS: f64 = 4.0e6;
@@ -49,6 +50,18 @@ fn out(m: &Hydropneumatic, o: &SimulationOutput, name: &str) -> Vec<f64> {
 }
 
 fn run(m: &Hydropneumatic, t: &[f64], x: &[f64], v: &[f64], u: &[f64]) -> SimulationOutput {
+    run_channels(m, t, x, v, u, &[])
+}
+
+/// A run with the bypass valve channels `extra` (channel 1, then 2).
+fn run_channels(
+    m: &Hydropneumatic,
+    t: &[f64],
+    x: &[f64],
+    v: &[f64],
+    u: &[f64],
+    extra: &[&[f64]],
+) -> SimulationOutput {
     let settings = SolverSettings {
         rtol: 1e-8,
         atol: 1e-12,
@@ -61,6 +74,7 @@ fn run(m: &Hydropneumatic, t: &[f64], x: &[f64], v: &[f64], u: &[f64]) -> Simula
             x,
             v,
             u: Some(u),
+            extra_controls: extra,
         },
         &SolverChoice::DormandPrince(settings),
         None,
@@ -429,4 +443,253 @@ fn a_fast_rebound_cavitates_and_the_cavity_delays_the_pressure_rise() {
             xf[i]
         );
     }
+}
+
+#[test]
+fn the_valve_commands_are_three_channels_with_the_bypass_defaults() {
+    let mut p = params(&[0.05; 5]);
+    p.bypass_open = [true, false];
+    let m = Hydropneumatic::new(p).unwrap();
+    let ch = m.control_channels();
+    let names: Vec<&str> = ch.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(names, ["valve_3", "bypass_1", "bypass_2"]);
+    assert_eq!(
+        ch.iter().map(|c| c.default).collect::<Vec<_>>(),
+        [0.0, 1.0, 0.0]
+    );
+    assert_eq!(
+        m.control_taps(),
+        [
+            ControlTap {
+                channel: 1,
+                delay: 0.0
+            },
+            ControlTap {
+                channel: 2,
+                delay: 0.0
+            }
+        ]
+    );
+    assert_eq!(m.n_states(), 8);
+    assert_eq!(
+        m.state_names()[6..],
+        ["valve_1_progress", "valve_2_progress"]
+    );
+    // Without the channels the defaults hold: f_1 = 1, f_2 = 0 throughout; with them
+    // the initial progress follows the first command.
+    let (t, x, v) = ramp(0.0, -0.01, 0.2, 1000.0);
+    let u = vec![0.0; t.len()];
+    let o = run(&m, &t, &x, &v, &u);
+    assert!(out(&m, &o, "valve_fraction_1").iter().all(|&f| f == 1.0));
+    assert!(out(&m, &o, "valve_fraction_2").iter().all(|&f| f == 0.0));
+    let (zeros, ones) = (vec![0.0; t.len()], vec![1.0; t.len()]);
+    let o2 = run_channels(&m, &t, &x, &v, &u, &[&zeros, &ones]);
+    assert!(out(&m, &o2, "valve_fraction_1").iter().all(|&f| f == 0.0));
+    assert!(out(&m, &o2, "valve_fraction_2").iter().all(|&f| f == 1.0));
+    // Bypass 1 closed: more damping in compression (valve 3 closed: q_1 = q).
+    let n = t.len() - 1;
+    assert!(
+        o2.force[n] < o.force[n] - 50.0,
+        "{} vs {}",
+        o2.force[n],
+        o.force[n]
+    );
+}
+
+/// A constant compression speed with valve 3 closed and bypass valve 1 commanded
+/// closed at sample `i_close` and open again at sample `i_open`: the times at which
+/// the linearly interpolated command crosses 0.5.
+fn bypass_switching_run(
+    m: &Hydropneumatic,
+    duration: f64,
+    fs: f64,
+    i_close: usize,
+    i_open: usize,
+) -> (Vec<f64>, Vec<f64>, SimulationOutput, f64, f64) {
+    let (t, x, v) = ramp(0.0, -0.03, duration, fs);
+    let u = vec![0.0; t.len()];
+    let b1: Vec<f64> = (0..t.len())
+        .map(|i| {
+            if (i_close..i_open).contains(&i) {
+                0.0
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    let b2 = vec![1.0; t.len()];
+    let o = run_channels(m, &t, &x, &v, &u, &[&b1, &b2]);
+    let (t_close, t_open) = ((i_close as f64 - 0.5) / fs, (i_open as f64 - 0.5) / fs);
+    (t, v, o, t_close, t_open)
+}
+
+#[test]
+fn a_bypass_valve_switches_by_its_channel_on_the_response_time_schedule() {
+    // Constant response time 50 ms (all points equal): the schedule in time is exact.
+    let m = Hydropneumatic::new(params(&[0.05; 5])).unwrap();
+    let fs = 2000.0;
+    let (t, v, o, t_close, t_open) = bypass_switching_run(&m, 0.6, fs, 200, 800);
+    let tr = 0.05;
+    let f1 = out(&m, &o, "valve_fraction_1");
+    let trs = out(&m, &o, "valve_1_response_time");
+    assert!(trs.iter().all(|&x| (x - tr).abs() < 1e-12));
+    for (dt, f) in [(0.5, 0.05), (1.0, 0.95), (1.5, 1.0)] {
+        // Closing: 1 -> 0.95 -> 0.05 -> 0 at 0.5, 1, 1.5 t_r.
+        let i = ((t_close + dt * tr) * fs).round() as usize;
+        let expect = m.open_fraction(1.5 - (t[i] - t_close) / tr);
+        assert!(
+            (f1[i] - expect).abs() < 1e-5,
+            "close {dt} t_r: {} vs {expect}",
+            f1[i]
+        );
+        assert!((expect - (1.0 - f)).abs() < 0.03);
+        let i = ((t_open + dt * tr) * fs).round() as usize;
+        let expect = m.open_fraction((t[i] - t_open) / tr);
+        assert!(
+            (f1[i] - expect).abs() < 1e-5,
+            "open {dt} t_r: {} vs {expect}",
+            f1[i]
+        );
+        assert!((expect - f).abs() < 0.03);
+    }
+    // The damper drop is the blend f P_do + (1 - f) P_dc of the tables at q_1 = q
+    // (valve 3 closed), at every sample, so the force follows the valve.
+    let (p1, p2) = (out(&m, &o, "pressure_1"), out(&m, &o, "pressure_2"));
+    let (open, closed) = (curve("o", 0.25), curve("c", 1.0));
+    let q = AREA * v[0];
+    for i in 0..t.len() {
+        let expect = f1[i] * open.drop(q) + (1.0 - f1[i]) * closed.drop(q);
+        assert!(
+            (p1[i] - p2[i] - expect).abs() < 1e-6 * expect.abs(),
+            "drop {} vs {expect} at {} s",
+            p1[i] - p2[i],
+            t[i]
+        );
+    }
+    // Against the run without the channels (bypass valves at their default, open):
+    // the gas is the same (valve 3 closed, q_1 = q), the force differs by the damping
+    // A (1 - f_1) (P_dc - P_do)(q), which the high damping adds in compression.
+    let x: Vec<f64> = t.iter().map(|&t| -0.03 * t / 0.6).collect();
+    let open_run = run(&m, &t, &x, &v, &vec![0.0; t.len()]);
+    let jump = AREA * (closed.drop(q) - open.drop(q));
+    assert!(jump < -500.0, "{jump} N");
+    for i in 0..t.len() {
+        let expect = (1.0 - f1[i]) * jump;
+        let got = o.force[i] - open_run.force[i];
+        assert!(
+            (got - expect).abs() < 1e-4 * jump.abs(),
+            "{got} vs {expect} N at {} s",
+            t[i]
+        );
+    }
+    // Bypass valve 2 stays open and carries no flow.
+    assert!(out(&m, &o, "valve_fraction_2").iter().all(|&f| f == 1.0));
+}
+
+#[test]
+fn a_bypass_valve_response_time_is_the_parabola_of_its_damper_drop() {
+    let m = unit();
+    // 0.3 m/s: damper drops of 0.5-2.3 MPa, within the measured response points.
+    let fs = 10000.0;
+    let (t, _v, o, t_close, t_open) = bypass_switching_run(&m, 0.1, fs, 100, 900);
+    let (p1, p2) = (out(&m, &o, "pressure_1"), out(&m, &o, "pressure_2"));
+    let (f1, tr1) = (
+        out(&m, &o, "valve_fraction_1"),
+        out(&m, &o, "valve_1_response_time"),
+    );
+    let r = m.params().response;
+    for i in 0..t.len() {
+        assert!((tr1[i] - r.eval(p1[i] - p2[i])).abs() < 1e-12);
+    }
+    // The drop changes as the valve closes, so does t_r: sigma = integral of 1/t_r.
+    let (lo, hi) = tr1
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+    assert!(hi - lo > 5e-3, "t_r {lo}..{hi} s");
+    let mut sigma = 1.5;
+    let mut closed_at = None;
+    for i in 1..t.len() {
+        let (a, b) = (t[i - 1].max(t_close), t[i]);
+        if b > a && t[i] < t_open {
+            // Trapezoid of 1/t_r (linear in the sample interval).
+            let w = (b - a) / (t[i] - t[i - 1]);
+            let r0 = 1.0 / tr1[i - 1] + (1.0 - w) * (1.0 / tr1[i] - 1.0 / tr1[i - 1]);
+            sigma -= 0.5 * (r0 + 1.0 / tr1[i]) * (b - a);
+            let expect = m.open_fraction(sigma.max(0.0));
+            assert!(
+                (f1[i] - expect).abs() < 2e-3,
+                "{} vs {expect} at {} s",
+                f1[i],
+                t[i]
+            );
+            if sigma <= 0.0 && closed_at.is_none() {
+                closed_at = Some(t[i]);
+            }
+        }
+    }
+    let closed_at = closed_at.expect("bypass valve 1 never closed");
+    eprintln!(
+        "bypass valve 1 closed {} s after the command",
+        closed_at - t_close
+    );
+    assert!(closed_at < t_open - 2e-3, "closed at {closed_at} s");
+    assert_eq!(f1[899], 0.0);
+}
+
+#[test]
+fn constraint_holds_and_flows_add_up_while_all_three_valves_switch() {
+    let m = unit();
+    let fs = 1000.0;
+    let n = (6.0 * fs) as usize + 1;
+    let t: Vec<f64> = (0..n).map(|i| i as f64 / fs).collect();
+    let w = 2.0 * std::f64::consts::PI;
+    let x: Vec<f64> = t
+        .iter()
+        .map(|&t| 0.02 * (0.9 * w * t).sin() + 0.005 * (3.7 * w * t).sin())
+        .collect();
+    let v: Vec<f64> = t
+        .iter()
+        .map(|&t| 0.02 * 0.9 * w * (0.9 * w * t).cos() + 0.005 * 3.7 * w * (3.7 * w * t).cos())
+        .collect();
+    let square = |period: f64, phase: f64| -> Vec<f64> {
+        t.iter()
+            .map(|&t| (((t + phase) / period) as i64 % 2) as f64)
+            .collect()
+    };
+    // Bypass 2 switches 20 ms after valve 3, so both switch together.
+    let (u, b1, b2) = (square(1.1, 0.0), square(0.43, 0.1), square(1.1, 0.02));
+    let o = run_channels(&m, &t, &x, &v, &u, &[&b1, &b2]);
+    let (f1, f2, f3, res) = (
+        out(&m, &o, "valve_fraction_1"),
+        out(&m, &o, "valve_fraction_2"),
+        out(&m, &o, "valve_fraction_3"),
+        out(&m, &o, "constraint_residual"),
+    );
+    let (q1, q2, q) = (
+        out(&m, &o, "flow_1"),
+        out(&m, &o, "flow_2"),
+        out(&m, &o, "flow_strut"),
+    );
+    let xf = out(&m, &o, "displacement_from_flows");
+    let mid = |f: &[f64]| f.iter().filter(|&&x| x > 0.05 && x < 0.95).count();
+    assert!(mid(&f1) > 100 && mid(&f2) > 100 && mid(&f3) > 50);
+    let mut all_switching = 0;
+    for i in 0..n {
+        assert!((q1[i] + q2[i] - q[i]).abs() <= 1e-12 * q[i].abs().max(1e-9));
+        if f3[i] > 0.0 {
+            assert!(res[i].abs() <= 1e-3, "constraint residual {} Pa", res[i]);
+        } else {
+            assert_eq!(q2[i], 0.0);
+        }
+        assert!(
+            (xf[i] - x[i]).abs() < 1e-4 * 0.025,
+            "x {} vs flows {}",
+            x[i],
+            xf[i]
+        );
+        if [f2[i], f3[i]].iter().all(|&f| f > 0.0 && f < 1.0) {
+            all_switching += 1;
+        }
+    }
+    assert!(all_switching > 20, "valves 2 and 3 never switched together");
 }

@@ -52,7 +52,29 @@ pub(crate) fn solver_choice(
     }
 }
 
+/// The model's own solver (`"auto"`) with the tolerances that were given.
+fn auto_with_tolerances(
+    model: &dyn damperlab_core::DamperModel,
+    rtol: Option<f64>,
+    atol: Option<f64>,
+    max_steps: Option<u64>,
+) -> SolverChoice {
+    let with = |mut s: SolverSettings| {
+        s.rtol = rtol.unwrap_or(s.rtol);
+        s.atol = atol.unwrap_or(s.atol);
+        s.max_steps = max_steps.unwrap_or(s.max_steps);
+        s
+    };
+    match model.default_solver() {
+        SolverChoice::Radau5(s) => SolverChoice::Radau5(with(s)),
+        SolverChoice::DormandPrince(s) => SolverChoice::DormandPrince(with(s)),
+        SolverChoice::Auto => SolverChoice::DormandPrince(with(SolverSettings::default())),
+        fixed @ SolverChoice::Rk4 { .. } => fixed,
+    }
+}
+
 /// Runs `model` over the sampled record (t in s, x in m, v in m/s, u in A).
+/// `rtol`/`atol` default to the model's own (solver `"auto"`) or 1e-6/1e-9.
 /// `controls` gives the model's further control channels (1, 2, ... of
 /// `model.control_channels`), each as long as `t`; missing ones hold their
 /// default.
@@ -62,7 +84,7 @@ pub(crate) fn solver_choice(
 /// Returns a dict: `force` (ndarray, N), `outputs` ({name: ndarray}),
 /// `final_state` (ndarray), `solver` (str) and `stats` (dict of counters).
 #[pyfunction]
-#[pyo3(signature = (model, t, x, v, u=None, solver="auto", rtol=1e-6, atol=1e-9, step=None, initial_state=None, start=0, stop=None, max_steps=None, controls=None))]
+#[pyo3(signature = (model, t, x, v, u=None, solver="auto", rtol=None, atol=None, step=None, initial_state=None, start=0, stop=None, max_steps=None, controls=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate<'py>(
     py: Python<'py>,
@@ -72,8 +94,8 @@ pub fn simulate<'py>(
     v: PyReadonlyArray1<'py, f64>,
     u: Option<PyReadonlyArray1<'py, f64>>,
     solver: &str,
-    rtol: f64,
-    atol: f64,
+    rtol: Option<f64>,
+    atol: Option<f64>,
     step: Option<f64>,
     initial_state: Option<Vec<f64>>,
     start: usize,
@@ -81,7 +103,19 @@ pub fn simulate<'py>(
     max_steps: Option<u64>,
     controls: Option<Vec<PyReadonlyArray1<'py, f64>>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let choice = solver_choice(solver, rtol, atol, step, max_steps, None)?;
+    let choice = match (solver, rtol, atol) {
+        ("auto", Some(_), _) | ("auto", _, Some(_)) => {
+            auto_with_tolerances(model.inner.as_ref(), rtol, atol, max_steps)
+        }
+        _ => solver_choice(
+            solver,
+            rtol.unwrap_or(1e-6),
+            atol.unwrap_or(1e-9),
+            step,
+            max_steps,
+            None,
+        )?,
+    };
     let t = t.as_slice()?;
     let x = x.as_slice()?;
     let v = v.as_slice()?;

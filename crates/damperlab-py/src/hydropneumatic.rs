@@ -34,8 +34,11 @@ fn curves(name: &str, t: DamperTables) -> PyResult<(DamperCurve, DamperCurve)> {
 /// `accumulator_i = (gas_volume at static_pressure, thermal_time_constant,
 /// oil_volume)`; `damper_i = (flow, pressure_drop_closed, pressure_drop_open)`
 /// (damper 2 defaults to damper 1); `valve_response = (pressure_drop,
-/// response_time)` points of the parabola; `valve_3_loss_factor` Pa*s^2/m^6.
-/// The control input u is valve 3's command (open when u > 0.5).
+/// response_time)` points of the parabola (all three valves); `valve_3_loss_factor`
+/// Pa*s^2/m^6. Control channels (`model.control_channels`): 0 `valve_3` (the `u` of
+/// `simulate`, the record's `current`), 1 `bypass_1` and 2 `bypass_2` (`controls` of
+/// `simulate`), each open when > 0.5; `bypass_1_open`/`bypass_2_open` are the
+/// defaults of channels 1 and 2 when a run does not give them.
 #[pyfunction]
 #[pyo3(signature = (piston_area, static_pressure, accumulator_1, accumulator_2, damper_1, valve_3_loss_factor, valve_response, damper_2=None, bypass_1_open=true, bypass_2_open=true, bulk_modulus=1.5e9, vapour_pressure=1e3, ambient_temperature=293.15, atmospheric_pressure=101325.0))]
 #[allow(clippy::too_many_arguments)]

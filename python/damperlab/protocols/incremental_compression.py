@@ -13,7 +13,10 @@ start and stop of ``accel_s``) with valve 3 closed, a hold of ``settle_s`` with 
 valve closed (the gas of accumulator 1 cools: the force relaxes with the thermal time
 constant, seed 003 Eq. 3) and a hold of ``open_s`` with it open (the accumulators
 equalise). The valve command is the record's ``current`` channel: ``valve_open`` (1)
-open, 0 closed.
+open, 0 closed. Seed 003 ran the test "with a low-damping setting": options
+``bypass_1``/``bypass_2`` command the bypass valves (control channels of the same
+names, 1 or "open" low damping, 0 or "closed" high) for the whole test; unset, the
+sheet's setting holds.
 
 Analysis (:func:`incremental_compression`), per step:
 
@@ -39,7 +42,7 @@ import numpy as np
 
 from damperlab.protocols.protocol import Protocol
 from damperlab.protocols.rig import RigLimits
-from damperlab.protocols.segment import Hold, Ramp, Segment
+from damperlab.protocols.segment import Hold, Ramp, Segment, control_commands, valve_command
 from damperlab.protocols.unit import AnalysisResult, Option, ProtocolUnit, Segmentation
 from damperlab.protocols.vda import ProtocolError
 from damperlab.record import Phase, TestRecord
@@ -58,6 +61,8 @@ def incremental_compression_protocol(
     open_time: float = 10.0,
     valve_open: float = 1.0,
     sample_rate: float = 200.0,
+    bypass_1: float | str | None = None,
+    bypass_2: float | str | None = None,
 ) -> Protocol:
     """The incremental compression protocol.
 
@@ -70,8 +75,17 @@ def incremental_compression_protocol(
         open_time: hold with valve 3 open after each closed hold, s.
         valve_open: valve 3 command when open (the ``current`` channel).
         sample_rate: samples per second, Hz.
+        bypass_1, bypass_2: bypass valve commands for the whole test (1 or "open": low
+            damping, 0 or "closed": high), or None for the model's default.
     """
     problems = []
+    commands: dict[str, float] = {}
+    for name, value in (("bypass_1", bypass_1), ("bypass_2", bypass_2)):
+        if value is not None:
+            try:
+                commands[name] = valve_command(f"protocol.{name}", value)
+            except ValueError as e:
+                problems.append(str(e))
     for name, value, unit in (
         ("step", step, "m"),
         ("speed", speed, "m/s"),
@@ -94,7 +108,9 @@ def incremental_compression_protocol(
     if problems:
         raise ProtocolError("\n".join(problems))
     u_open = float(valve_open)
-    segments: list[Segment] = [Hold(settle, 0.0, label="start", current_A=0.0)]
+    segments: list[Segment] = [
+        Hold(settle, 0.0, label="start", current_A=0.0, controls=control_commands(commands))
+    ]
     positions = [-step * k for k in range(int(steps) + 1)]
     path = list(zip(positions[:-1], positions[1:], strict=True)) + list(
         zip(positions[:0:-1], positions[-2::-1], strict=True)
@@ -119,6 +135,8 @@ def incremental_compression_protocol(
             "open_s": float(open_time),
             "valve_open": u_open,
             "sample_rate_Hz": float(sample_rate),
+            "bypass_1": commands.get("bypass_1"),
+            "bypass_2": commands.get("bypass_2"),
         },
     )
 
@@ -451,6 +469,13 @@ class IncrementalCompressionUnit(ProtocolUnit):
         "open_s": Option(10.0, "s", "hold with valve 3 open"),
         "valve_open": Option(1.0, "", "valve 3 command when open (current channel)"),
         "sample_rate_Hz": Option(200.0, "Hz", "sample rate"),
+        "bypass_1": Option(
+            None,
+            "",
+            "bypass valve 1 command: 1/open (low damping, as seed 003), 0/closed (high); "
+            "none: the sheet's setting",
+        ),
+        "bypass_2": Option(None, "", "bypass valve 2 command, as bypass_1"),
     }
 
     def generate(
@@ -466,6 +491,8 @@ class IncrementalCompressionUnit(ProtocolUnit):
             open_time=o["open_s"],
             valve_open=o["valve_open"],
             sample_rate=o["sample_rate_Hz"],
+            bypass_1=o["bypass_1"],
+            bypass_2=o["bypass_2"],
         )
         protocol.check(rig)
         return protocol

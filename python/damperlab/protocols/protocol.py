@@ -1,9 +1,10 @@
 """A protocol is data: a sequence of segments sampled at a stated rate.
 
 :meth:`Protocol.generate` turns it into the drive signals x(t), v(t) (and the
-valve current u(t) when a segment sets one) plus the cycles and phases of the
-test, which the virtual bench and the analyses use. :meth:`Protocol.check`
-verifies that segments meet at rest and that the drive fits the rig limits.
+valve current u(t) when a segment sets one, and further control channels by name
+when segments command them) plus the cycles and phases of the test, which the
+virtual bench and the analyses use. :meth:`Protocol.check` verifies that segments
+meet at rest and that the drive fits the rig limits.
 """
 
 from __future__ import annotations
@@ -31,6 +32,9 @@ class Drive:
     #: Index ranges of each segment's samples; consecutive segments share their
     #: boundary sample, so a stateful simulation can be carried from one to the next.
     segment_slices: list[slice]
+    #: Further control channels by name (see :mod:`damperlab.control_channels`),
+    #: e.g. bypass valve commands; a model's channel not given here holds its default.
+    extra_controls: dict[str, np.ndarray] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -88,6 +92,7 @@ class Protocol:
         x = np.zeros(n)
         v = np.zeros(n)
         u = np.full(n, np.nan)
+        extra: dict[str, np.ndarray] = {}
         cycles: list[Cycle] = []
         phases: list[Phase] = []
         slices: list[slice] = []
@@ -104,6 +109,10 @@ class Protocol:
                 us = seg.control(tau)
                 if us is not None:
                     u[i0:i1] = us
+                for name, values in seg.extra_controls(tau).items():
+                    column = extra.setdefault(name, np.full(n, np.nan))
+                    set_ = np.isfinite(values)
+                    column[i0:i1][set_] = values[set_]
             slices.append(slice(max(i0 - 1, 0) if k else i0, i1))
             c, p = seg.annotate(k, t0)
             cycles += c
@@ -120,7 +129,23 @@ class Protocol:
             idx = np.where(np.isfinite(u), np.arange(n), 0)
             np.maximum.accumulate(idx, out=idx)
             control = np.where(np.isfinite(u[idx]), u[idx], 0.0)
-        return Drive(t, x, v, control, cycles, phases, slices)
+        extra_controls = {
+            name: _hold_last(values) for name, values in extra.items() if np.isfinite(values).any()
+        }
+        return Drive(t, x, v, control, cycles, phases, slices, extra_controls)
+
+
+def _hold_last(values: np.ndarray) -> np.ndarray:
+    """``values`` with each gap (nan: a segment that does not command the channel)
+    holding the last value set, and the samples before the first set value
+    holding that first value."""
+    n = values.size
+    ok = np.isfinite(values)
+    idx = np.where(ok, np.arange(n), 0)
+    np.maximum.accumulate(idx, out=idx)
+    first = int(np.argmax(ok))
+    idx[:first] = first
+    return values[idx]
 
 
 __all__ = ["Drive", "Hold", "Protocol", "SineSegment"]

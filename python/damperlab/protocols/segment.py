@@ -1,8 +1,10 @@
 """Protocol segments: the pieces a test is made of.
 
 A segment knows its duration, where it starts and ends (at rest), the motion
-``x(τ), v(τ)`` over its own time ``τ`` (and optionally a valve current ``u(τ)``),
-and the cycles and phases it holds, which it reports to the record so that the
+``x(τ), v(τ)`` over its own time ``τ`` (and optionally a valve current ``u(τ)`` and
+commands of further control channels by name, such as the bypass valves of the
+hydropneumatic unit, see :mod:`damperlab.control_channels`), and the cycles and
+phases it holds, which it reports to the record so that the
 analyses know where to look. Consecutive segments must meet at the same position
 at rest, so a rig driven by the sequence never jumps (checked by
 :class:`~damperlab.protocols.protocol.Protocol`).
@@ -14,11 +16,61 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
 
 from damperlab.record import Cycle, Phase
+
+#: Commands of further control channels: ``(channel name, from τ in s, value)``
+#: entries; a channel holds each value from its time on, e.g.
+#: ``(("bypass_1", 0.0, 0.0), ("bypass_1", 2.5, 1.0))`` closes bypass valve 1 from the
+#: segment start and opens it 2.5 s later. Before a channel's first entry the segment
+#: does not command it (the protocol holds the previous segment's value).
+ControlCommands = tuple[tuple[str, float, float], ...]
+
+
+def control_commands(
+    commands: Mapping[str, float | None] | None = None, since: float = 0.0
+) -> ControlCommands:
+    """:data:`ControlCommands` setting each channel of ``commands`` (None: not set)
+    from ``since`` on."""
+    return tuple(
+        (str(name), float(since), float(value))
+        for name, value in (commands or {}).items()
+        if value is not None
+    )
+
+
+def valve_command(name: str, value: float | str) -> float:
+    """A valve command from a number or ``"open"`` (1) / ``"closed"`` (0); a valve
+    opens when its command is above 0.5. Raises ``ValueError`` naming ``name``."""
+    if isinstance(value, str):
+        word = value.strip().lower()
+        if word in ("open", "closed"):
+            return 1.0 if word == "open" else 0.0
+        try:
+            value = float(word)
+        except ValueError:
+            raise ValueError(f"{name}: '{value}' must be a number or one of open, closed") from None
+    v = float(value)
+    if not math.isfinite(v):
+        raise ValueError(f"{name}: {value} must be a finite number or one of open, closed")
+    return v
+
+
+def commanded_channels(commands: ControlCommands, tau: np.ndarray) -> dict[str, np.ndarray]:
+    """The channels of ``commands`` at ``tau``: each entry's value from its time on,
+    nan (not commanded) before the channel's first entry."""
+    tau = np.asarray(tau, dtype=float)
+    out: dict[str, np.ndarray] = {}
+    for name in dict.fromkeys(c[0] for c in commands):
+        values = np.full(tau.shape, np.nan)
+        for t0, value in sorted((t0, value) for n, t0, value in commands if n == name):
+            values[tau >= t0] = value
+        out[name] = values
+    return out
 
 
 def raised_cosine(s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -50,6 +102,14 @@ class Segment(ABC):
     def control(self, tau: np.ndarray) -> np.ndarray | None:
         """Valve current (A) at ``tau``, or None when the segment does not set it."""
         return None
+
+    def extra_controls(self, tau: np.ndarray) -> dict[str, np.ndarray]:
+        """Further control channels the segment commands, by name, at ``tau`` (e.g.
+        ``{"bypass_1": ...}``; nan where it does not command a channel); ``{}`` when
+        it sets none. Segments with a ``controls`` field (:data:`ControlCommands`)
+        return those."""
+        commands = getattr(self, "controls", ())
+        return commanded_channels(commands, tau) if commands else {}
 
     def annotate(self, segment: int, t0: float) -> tuple[list[Cycle], list[Phase]]:
         """Cycles and phases of the segment, in record time (the segment starts at ``t0``)."""
@@ -84,6 +144,8 @@ class SineSegment(Segment):
     nominal_velocity_m_s: float = float("nan")
     center_m: float = 0.0
     current_A: float | None = None
+    #: Commands of further control channels (see :data:`ControlCommands`).
+    controls: ControlCommands = ()
 
     @property
     def period_s(self) -> float:
@@ -167,6 +229,8 @@ class Hold(Segment):
     position_m: float = 0.0
     label: str = ""
     current_A: float | None = None
+    #: Commands of further control channels (see :data:`ControlCommands`).
+    controls: ControlCommands = ()
 
     @property
     def duration_s(self) -> float:
@@ -209,6 +273,8 @@ class Ramp(Segment):
     accel_s: float = 0.0
     label: str = ""
     current_A: float | None = None
+    #: Commands of further control channels (see :data:`ControlCommands`).
+    controls: ControlCommands = ()
 
     def __post_init__(self) -> None:
         dist = abs(self.end_m - self.start_m)

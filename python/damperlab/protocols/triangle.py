@@ -18,6 +18,14 @@ it starts that far inside the stroke ends; the constant-speed legs last
 ``L = 2A/V - 2 t_r/π`` and the period is ``T = 4A/V + 2 t_r (1 - 2/π)``. A cycle runs
 from the middle of a compression-end reversal (``x = c - A``, ``v = 0``) to the next.
 
+Valves: ``current`` (option ``current_A``) is the record's control channel (valve 3 of
+the hydropneumatic unit: 1 soft spring, 0 stiff). ``bypass_1``/``bypass_2`` command the
+hydropneumatic unit's bypass valves (1 or ``"open"``: low damping, 0 or ``"closed"``:
+high damping; unset, the sheet's setting holds). With ``bypass_switch_s`` the given
+bypass commands take effect at that time after the test start, and before it the
+opposite ones (``1 − command``) hold: one run then shows the damping switching and the
+valves' response times (seed 003 section 3.1).
+
 Analysis (:func:`constant_speed`): per direction, the samples of each evaluated
 cycle's constant-speed leg (the central part of the stroke, away from the
 reversals), their mean force and speed, and the straight line
@@ -38,7 +46,7 @@ import numpy as np
 
 from damperlab.protocols.protocol import Protocol
 from damperlab.protocols.rig import RigLimits
-from damperlab.protocols.segment import Segment
+from damperlab.protocols.segment import ControlCommands, Segment, valve_command
 from damperlab.protocols.sine_segmenter import (
     TRIANGLE_SHAPE,
     channel_mean,
@@ -73,6 +81,9 @@ class TriangleSegment(Segment):
     evaluate: tuple[int, ...] = ()
     center_m: float = 0.0
     current_A: float | None = None
+    #: Commands of further control channels, e.g. bypass valves (see
+    #: :data:`~damperlab.protocols.segment.ControlCommands`).
+    controls: ControlCommands = ()
 
     def __post_init__(self) -> None:
         problems = []
@@ -212,6 +223,9 @@ def triangle_protocol(
     center: float = 0.0,
     sample_rate: float = 1000.0,
     current: float | None = None,
+    bypass_1: float | str | None = None,
+    bypass_2: float | str | None = None,
+    bypass_switch: float | None = None,
 ) -> Protocol:
     """The triangle protocol (one speed).
 
@@ -223,10 +237,31 @@ def triangle_protocol(
         evaluate: the cycle analysed (1-based); default the last.
         center: mid-stroke position, m.
         sample_rate: samples per second, Hz.
-        current: valve current, A (adjustable dampers), or None.
+        current: valve current, A (adjustable dampers; valve 3 of the hydropneumatic
+            unit), or None.
+        bypass_1, bypass_2: commands of the control channels ``bypass_1``/``bypass_2``
+            (hydropneumatic bypass valves: 1 or "open" low damping, 0 or "closed" high),
+            or None to leave a channel at the model's default.
+        bypass_switch: time after the start, s, at which the bypass commands take
+            effect; before it the opposite commands (``1 - command``) hold. None: the
+            commands hold from the start.
     """
     ev = cycles if evaluate is None else evaluate
     problems = []
+    commands: dict[str, float] = {}
+    for name, value in (("bypass_1", bypass_1), ("bypass_2", bypass_2)):
+        if value is not None:
+            try:
+                commands[name] = valve_command(f"protocol.{name}", value)
+            except ValueError as e:
+                problems.append(str(e))
+    if bypass_switch is not None:
+        if not commands:
+            problems.append(
+                "protocol.bypass_switch: needs a bypass_1 or bypass_2 command to switch to"
+            )
+        if not (math.isfinite(bypass_switch) and bypass_switch > 0):
+            problems.append(f"protocol.bypass_switch: {bypass_switch} s must be > 0")
     if int(cycles) == cycles and cycles >= 1 and (int(ev) != ev or not 1 <= ev <= cycles):
         problems.append(
             f"protocol.evaluate: {ev} must be a whole number from 1 to cycles ({cycles})"
@@ -240,6 +275,14 @@ def triangle_protocol(
         )
     if problems:
         raise ProtocolError("\n".join(problems))
+    if bypass_switch is None:
+        controls = tuple((name, 0.0, c) for name, c in commands.items())
+    else:
+        controls = tuple(
+            entry
+            for name, c in commands.items()
+            for entry in ((name, 0.0, 1.0 - c), (name, float(bypass_switch), c))
+        )
     seg = TriangleSegment(
         amplitude_m=float(amplitude),
         speed_m_s=float(speed),
@@ -248,7 +291,13 @@ def triangle_protocol(
         evaluate=(int(ev),),
         center_m=float(center),
         current_A=current,
+        controls=controls,
     )
+    if bypass_switch is not None and bypass_switch >= seg.duration_s:
+        raise ProtocolError(
+            f"protocol.bypass_switch: {bypass_switch} s must be before the end of the test "
+            f"({seg.duration_s:.4g} s)"
+        )
     return Protocol(
         name="triangle",
         segments=(seg,),
@@ -262,6 +311,9 @@ def triangle_protocol(
             "center_m": float(center),
             "sample_rate_Hz": float(sample_rate),
             "current_A": current,
+            "bypass_1": commands.get("bypass_1"),
+            "bypass_2": commands.get("bypass_2"),
+            "bypass_switch_s": None if bypass_switch is None else float(bypass_switch),
         },
     )
 
@@ -529,7 +581,21 @@ class TriangleUnit(ProtocolUnit):
         "evaluate": Option(None, "", "cycle analysed (1-based); default the last"),
         "center_m": Option(0.0, "m", "mid-stroke position"),
         "sample_rate_Hz": Option(1000.0, "Hz", "sample rate"),
-        "current_A": Option(None, "A", "valve current of an adjustable damper"),
+        "current_A": Option(
+            None, "A", "valve current of an adjustable damper (hydropneumatic: valve 3)"
+        ),
+        "bypass_1": Option(
+            None,
+            "",
+            "hydropneumatic bypass valve 1 command: 1/open (low damping), 0/closed (high); "
+            "none: the sheet's setting",
+        ),
+        "bypass_2": Option(None, "", "hydropneumatic bypass valve 2 command, as bypass_1"),
+        "bypass_switch_s": Option(
+            None,
+            "s",
+            "time at which the bypass commands take effect (before it: the opposite ones)",
+        ),
     }
 
     def generate(
@@ -545,6 +611,9 @@ class TriangleUnit(ProtocolUnit):
             center=o["center_m"],
             sample_rate=o["sample_rate_Hz"],
             current=o["current_A"],
+            bypass_1=o["bypass_1"],
+            bypass_2=o["bypass_2"],
+            bypass_switch=o["bypass_switch_s"],
         )
         protocol.check(rig)
         return protocol

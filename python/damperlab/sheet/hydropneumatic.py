@@ -9,16 +9,26 @@ thermal-time-constant equation (Eq. 3-5); the oil's compressibility
 (``oil.bulk_modulus``, each branch's ``oil_volume``) corrects the gas volume.
 Dampers: ``P_d = f·P_do(q) + (1 − f)·P_dc(q)`` from the bypass-open and -closed
 tables; valve 3: ``P_v3 = k_3 q|q|`` with the switching blends of section 3.2;
-valve open fraction 0 → 0.05 → 0.95 → 1 at 0.5, 1, 1.5 response times, the response
-time a least-squares parabola in the pressure drop (section 3.1). The force is
+each valve's open fraction ``f_i`` goes 0 → 0.05 → 0.95 → 1 at 0.5, 1, 1.5 response
+times after its command switches (the reversed sequence on closing), the response
+time a least-squares parabola in the valve's pressure drop, the same points for all
+three valves (section 3.1). The force is
 ``F = −(P_2 − P_atm)·A``; the strut pressure never falls below ``oil.vapour_pressure``
 (a vapour cavity forms instead and collapses on the next compression). See
 ``docs/models/hydropneumatic.md``.
 
-Control: the record's ``current`` channel (the engine's one control input ``u``)
-is valve 3's command, open when ``u > 0.5`` (stiff spring with ``u = 0``). The
-bypass valves 1 and 2 are set here (``bypass_1``/``bypass_2`` = "open" for low
-damping, "closed" for high damping).
+Control channels (``model.control_channels``), each valve open when its command is
+above 0.5:
+
+- channel 0 ``valve_3``: the record's ``current`` channel, valve 3 (1 open: soft
+  spring; 0, the default, closed: stiff spring);
+- channel 1 ``bypass_1`` and channel 2 ``bypass_2``: bypass valves 1 and 2 (1 open:
+  low damping; 0 closed: high damping), records' channels of those names (protocols:
+  ``Drive.extra_controls``; FMU inputs of those names).
+
+``bypass_1``/``bypass_2`` here ("open" or "closed") are the defaults of channels 1 and
+2: a run that does not command a bypass valve keeps it so for the whole run, as
+before the valves became channels.
 
 .. code-block:: toml
 
@@ -26,8 +36,8 @@ damping, "closed" for high damping).
     model = "hydropneumatic"
     piston_area = 1.934e-3          # m^2
     static_pressure = 4.0e6         # Pa absolute, at the first sample
-    bypass_1 = "open"               # "open" (low damping) or "closed" (high)
-    bypass_2 = "open"
+    bypass_1 = "open"               # default of channel bypass_1: "open" (low damping)
+    bypass_2 = "open"               # or "closed" (high damping)
     [damper.accumulator_1]
     gas_volume = 0.1e-3             # m^3 at static_pressure
     thermal_time_constant = 4.8     # s
@@ -43,7 +53,7 @@ damping, "closed" for high damping).
     # [damper.damper_2] likewise (default: as damper_1)
     [damper.valve_3]
     loss_factor = 5e11              # Pa*s^2/m^6, P_v3 = k q|q|
-    [damper.valve_response]
+    [damper.valve_response]                  # all three valves
     pressure_drop = [0.5e6, 1e6, 2e6, 4e6]   # Pa
     response_time = [0.06, 0.05, 0.04, 0.034]  # s
     [damper.oil]
@@ -84,8 +94,16 @@ FIELDS = {
         unit="K", doc="ambient and charge temperature", gt=0.0, default=293.15
     ),
     "atmospheric_pressure": Number(unit="Pa", doc="atmospheric pressure", gt=0.0, default=101325.0),
-    "bypass_1": Text(doc="bypass valve 1", default="open", choices=BYPASS),
-    "bypass_2": Text(doc="bypass valve 2", default="open", choices=BYPASS),
+    "bypass_1": Text(
+        doc="bypass valve 1 when its channel bypass_1 is not given (open: low damping)",
+        default="open",
+        choices=BYPASS,
+    ),
+    "bypass_2": Text(
+        doc="bypass valve 2 when its channel bypass_2 is not given (open: low damping)",
+        default="open",
+        choices=BYPASS,
+    ),
     "accumulator_1": _ACCUMULATOR,
     "accumulator_2": _ACCUMULATOR,
     "damper_1": Table(_DAMPER, doc="damper 1 tables"),

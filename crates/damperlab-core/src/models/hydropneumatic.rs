@@ -24,7 +24,8 @@
 //! # Dampers and valve 3 (section 3.2)
 //!
 //! Damper `i`: `P_di = f_i P_do(q_i) + (1 − f_i) P_dc(q_i)` from the bypass-open
-//! and bypass-closed tables (monotone cubic, through zero). Valve 3, open:
+//! and bypass-closed tables (monotone cubic, through zero), `f_i` the open fraction
+//! of bypass valve `i` (switching, below). Valve 3, open:
 //! `P_v3o = k_3 q_2 |q_2|`, `k_3 = ζ ρ / (2 A_v²)` (loss coefficient `ζ`); while
 //! switching `P_v3 = f_3 P_v3o + (1 − f_3) P_v3e`, where `P_v3e = P_4 − (P_1 −
 //! P_d1(q))` is the drop across the valve as if it were closed (`q_1 = q`,
@@ -33,19 +34,30 @@
 //! switching instant, and this model uses the current `P_v3e` in both cases so
 //! that it needs no memory of the switching instant (see docs/models/hydropneumatic.md).
 //!
-//! # Valve switching (section 3.1)
+//! # Control channels and valve switching (section 3.1)
 //!
-//! The command of valve 3 is the control input `u` (open when `u > 0.5`); the
-//! bypass valves 1 and 2 are set by parameters (the engine has one control
-//! channel). Valve 3's progress `σ` (in response times) is a state:
-//! `dσ/dt = +1/t_r(Δp)` while commanded open and `σ < 1.5`, `−1/t_r(Δp)` while
-//! commanded closed and `σ > 0`, with `Δp = |P_2 − P_3|` and the response time a
-//! least-squares parabola `t_r = a_0 + a_1 Δp + a_2 Δp²` of measured points
-//! (Δp clamped to their range, `t_r` to ≥ 1 ms). The open fraction
-//! `f_3 = H(σ)` is the piecewise cubic Hermite (monotone) interpolant through
+//! The three valve commands are control channels ([`DamperModel::control_channels`]),
+//! each open when above 0.5:
+//!
+//! | channel | name | valve | default |
+//! |---|---|---|---|
+//! | 0 (`u`, the record's `current`) | `valve_3` | valve 3: 1 soft spring, 0 stiff | 0 |
+//! | 1 | `bypass_1` | bypass valve 1: 1 low damping, 0 high | [`HydropneumaticParams::bypass_open`] |
+//! | 2 | `bypass_2` | bypass valve 2: 1 low damping, 0 high | [`HydropneumaticParams::bypass_open`] |
+//!
+//! Channels 1 and 2 are read through [`DamperModel::control_taps`] (no dead time).
+//! Each valve `i` has a switching progress `σ_i` (in response times) as a state:
+//! `dσ_i/dt = +1/t_r(Δp_i)` while commanded open and `σ_i < 1.5`, `−1/t_r(Δp_i)`
+//! while commanded closed and `σ_i > 0`, with `Δp_3 = |P_2 − P_3|` across valve 3,
+//! `Δp_1 = |P_1 − P_2|` and `Δp_2 = |P_4 − P_3|` across the bypass valves (the drops
+//! of dampers 1 and 2), and the response time a least-squares parabola
+//! `t_r = a_0 + a_1 Δp + a_2 Δp²` of measured points, the same for all three valves
+//! as in seed 003 (Δp clamped to their range, `t_r` to ≥ 1 ms). The open fraction
+//! `f_i = H(σ_i)` is the piecewise cubic Hermite (monotone) interpolant through
 //! `(0, 0), (0.5, 0.05), (1, 0.95), (1.5, 1)`; at constant `Δp` it passes 0.05,
 //! 0.95 and 1 at 0.5, 1 and 1.5 response times after the switch, and the
-//! reversed sequence on closing.
+//! reversed sequence on closing. The initial `σ_i` is 1.5 or 0 from the command at
+//! the first sample.
 //!
 //! # Closed valve 3: third-order system; open or switching: the constraint (Eq. 7-8)
 //!
@@ -55,7 +67,7 @@
 //! (every term is), so the root is unique; it is found at every evaluation by a
 //! Newton iteration safeguarded by a bracket (bisection whenever a Newton step
 //! leaves it). This replaces the DAE (Eq. 8) that seed 003's Simulink solver could
-//! not integrate: the state is `(T_1, T_2, V_g1, V_g2, σ, V_c)`, an ODE.
+//! not integrate: the state is `(T_1, T_2, V_g1, V_g2, σ_3, V_c, σ_1, σ_2)`, an ODE.
 //!
 //! # Vapour pressure (Figure 9)
 //!
@@ -75,7 +87,7 @@
 
 use crate::engine::SolverChoice;
 use crate::integrators::SolverSettings;
-use crate::model::{DamperModel, ModelInput};
+use crate::model::{ControlChannel, ControlTap, DamperModel, ModelInput};
 use crate::param::{finite, non_negative, positive, ParamError};
 use crate::table::{Extrapolation, Interpolation, Table1D};
 
@@ -87,6 +99,10 @@ const CV_N2: f64 = crate::components::gas_charge::NITROGEN_CV;
 const MIN_RESPONSE_TIME: f64 = 1e-3;
 /// Valve progress (in response times) at which the valve is fully open.
 const SIGMA_OPEN: f64 = 1.5;
+/// A valve command above this opens the valve.
+const OPEN_THRESHOLD: f64 = 0.5;
+/// State indices of the switching progress of valves 1, 2 and 3.
+const SIGMA: [usize; 3] = [6, 7, 4];
 
 /// A pressure-drop against flow table of a damper (flow m³/s, drop Pa).
 #[derive(Debug, Clone, PartialEq)]
@@ -317,7 +333,9 @@ pub struct HydropneumaticParams {
     pub damper_closed: [DamperCurve; 2],
     /// Damper curves, bypass open (low damping), for dampers 1 and 2.
     pub damper_open: [DamperCurve; 2],
-    /// Whether bypass valves 1 and 2 are open (low damping).
+    /// Default commands of bypass valves 1 and 2 (control channels `bypass_1`,
+    /// `bypass_2` when a record or host does not give them): open (low damping)
+    /// or closed (high damping).
     pub bypass_open: [bool; 2],
     /// Valve 3 loss factor `k_3` in `P_v3o = k_3 q|q|`, Pa·s²/m⁶.
     pub valve_3_loss: f64,
@@ -390,6 +408,8 @@ pub struct UnitState {
     pub residual: f64,
     /// Valve 3 open fraction.
     pub f3: f64,
+    /// Open fractions of bypass valves 1 and 2.
+    pub f_bypass: [f64; 2],
     /// Growth rate of the vapour cavity in the strut, m³/s (0 without one).
     pub cavity_rate: f64,
 }
@@ -457,10 +477,10 @@ impl Hydropneumatic {
         (p, -p / denom, self.mass[i] * R_N2 / denom, mrt / p)
     }
 
+    /// Drop over damper `i` at flow `q` with its bypass valve open fraction `f`:
+    /// `P_d = f P_do + (1 - f) P_dc` (section 3.2).
     #[inline]
-    fn damper_drop(&self, i: usize, q: f64) -> f64 {
-        // P_d = f P_do + (1 - f) P_dc (section 3.2), f the bypass open fraction.
-        let f = self.bypass_fraction(i);
+    fn damper_drop(&self, i: usize, f: f64, q: f64) -> f64 {
         if f >= 1.0 {
             self.p.damper_open[i].drop(q)
         } else if f <= 0.0 {
@@ -470,45 +490,51 @@ impl Hydropneumatic {
         }
     }
 
-    /// Open fraction of bypass valve `i` (set by the parameters).
     #[inline]
-    fn bypass_fraction(&self, i: usize) -> f64 {
-        if self.p.bypass_open[i] {
-            1.0
-        } else {
-            0.0
-        }
-    }
-
-    #[inline]
-    fn damper_slope(&self, i: usize, q: f64) -> f64 {
+    fn damper_slope(&self, i: usize, f: f64, q: f64) -> f64 {
         let h = 1e-7 * self.p.damper_closed[i].flow_scale().max(1e-12);
-        (self.damper_drop(i, q + h) - self.damper_drop(i, q - h)) / (2.0 * h)
+        (self.damper_drop(i, f, q + h) - self.damper_drop(i, f, q - h)) / (2.0 * h)
     }
 
-    /// Valve 3 response time at the current pressure drop, s.
+    /// Response times of valves 1, 2 and 3 at their current pressure drops, s:
+    /// bypass valve `i` across damper `i`, valve 3 between the strut and `P_3`.
     #[inline]
-    fn response_time(&self, s: &UnitState) -> f64 {
-        self.p.response.eval(s.p2 - s.p3)
+    fn response_times(&self, s: &UnitState) -> [f64; 3] {
+        [
+            self.p.response.eval(s.p_acc[0] - s.p2),
+            self.p.response.eval(s.p_acc[1] - s.p3),
+            self.p.response.eval(s.p2 - s.p3),
+        ]
+    }
+
+    /// The commands of valves 1, 2 and 3 in an input.
+    #[inline]
+    fn commands(input: &ModelInput) -> [f64; 3] {
+        [input.taps[0], input.taps[1], input.u]
     }
 
     /// Solves the unit at strut flow `q` (m³/s) and state `y`.
     pub fn solve(&self, q: f64, y: &[f64]) -> UnitState {
         let (p1, dv1, dt1, v1) = self.accumulator(0, y[2], y[0]);
         let (p4, dv4, dt4, v4) = self.accumulator(1, y[3], y[1]);
-        let f3 = self.open_fraction(y[4]);
+        let f3 = self.open_fraction(y[SIGMA[2]]);
+        let fb = [
+            self.open_fraction(y[SIGMA[0]]),
+            self.open_fraction(y[SIGMA[1]]),
+        ];
         let mut s = UnitState {
             p_acc: [p1, p4],
             gas_volume: [v1, v4],
             dp_dvg: [dv1, dv4],
             dp_dt: [dt1, dt4],
             f3,
+            f_bypass: fb,
             ..UnitState::default()
         };
         if f3 <= 0.0 {
             // Valve 3 closed: the third-order system.
             s.q = [q, 0.0];
-            s.p2 = p1 - self.damper_drop(0, q);
+            s.p2 = p1 - self.damper_drop(0, fb[0], q);
             s.p3 = p4;
         } else {
             self.solve_split(q, f3, &mut s);
@@ -518,8 +544,8 @@ impl Hydropneumatic {
             // The strut is at the vapour pressure: each branch passes the flow its
             // pressure difference drives; the rest of the strut flow is vapour.
             let drive1 = p1 - pv;
-            let q1 = self.root(0.0, &|q1| self.damper_drop(0, q1) - drive1, &|q1| {
-                self.damper_slope(0, q1)
+            let q1 = self.root(0.0, &|q1| self.damper_drop(0, fb[0], q1) - drive1, &|q1| {
+                self.damper_slope(0, fb[0], q1)
             });
             let k3 = self.p.valve_3_loss;
             let q2 = if f3 > 0.0 {
@@ -527,8 +553,8 @@ impl Hydropneumatic {
                 let drive2 = f3 * (p4 - pv);
                 self.root(
                     0.0,
-                    &|q2| self.damper_drop(1, q2) + f3 * k3 * q2 * q2.abs() - drive2,
-                    &|q2| self.damper_slope(1, q2) + 2.0 * f3 * k3 * q2.abs(),
+                    &|q2| self.damper_drop(1, fb[1], q2) + f3 * k3 * q2 * q2.abs() - drive2,
+                    &|q2| self.damper_slope(1, fb[1], q2) + 2.0 * f3 * k3 * q2.abs(),
                 )
             } else {
                 0.0
@@ -537,10 +563,10 @@ impl Hydropneumatic {
             if y[5] > 0.0 || rate > 0.0 {
                 s.q = [q1, q2];
                 s.p2 = pv;
-                s.p3 = p4 - self.damper_drop(1, q2);
+                s.p3 = p4 - self.damper_drop(1, fb[1], q2);
                 let pv3 = f3 * k3 * q2 * q2.abs() + (1.0 - f3) * (p4 - pv);
                 s.residual = if f3 > 0.0 {
-                    (p1 - self.damper_drop(0, q1)) - (s.p3 - pv3)
+                    (p1 - self.damper_drop(0, fb[0], q1)) - (s.p3 - pv3)
                 } else {
                     0.0
                 };
@@ -553,22 +579,25 @@ impl Hydropneumatic {
     /// The flow split with valve 3 open or switching (Eq. 7), into `s`.
     fn solve_split(&self, q: f64, f3: f64, s: &mut UnitState) {
         let [p1, p4] = s.p_acc;
+        let [f1, f2] = s.f_bypass;
         let k3 = self.p.valve_3_loss;
-        let pv3e = p4 - (p1 - self.damper_drop(0, q));
+        let pv3e = p4 - (p1 - self.damper_drop(0, f1, q));
         let g = |q2: f64| -> f64 {
-            let p21 = p1 - self.damper_drop(0, q - q2);
+            let p21 = p1 - self.damper_drop(0, f1, q - q2);
             let pv3 = f3 * k3 * q2 * q2.abs() + (1.0 - f3) * pv3e;
-            let p22 = p4 - self.damper_drop(1, q2) - pv3;
+            let p22 = p4 - self.damper_drop(1, f2, q2) - pv3;
             p21 - p22
         };
         let dg = |q2: f64| -> f64 {
-            self.damper_slope(0, q - q2) + self.damper_slope(1, q2) + 2.0 * f3 * k3 * q2.abs()
+            self.damper_slope(0, f1, q - q2)
+                + self.damper_slope(1, f2, q2)
+                + 2.0 * f3 * k3 * q2.abs()
         };
         let w = self.p.gas_volume[1] / (self.p.gas_volume[0] + self.p.gas_volume[1]);
         let q2 = self.root(q * w, &g, &dg);
         s.q = [q - q2, q2];
-        s.p2 = p1 - self.damper_drop(0, q - q2);
-        s.p3 = p4 - self.damper_drop(1, q2);
+        s.p2 = p1 - self.damper_drop(0, f1, q - q2);
+        s.p3 = p4 - self.damper_drop(1, f2, q2);
         s.residual = g(q2);
     }
 
@@ -683,7 +712,7 @@ impl Hydropneumatic {
 }
 
 /// Names and units of the outputs, in order.
-const OUTPUTS: [(&str, &str); 18] = [
+const OUTPUTS: [(&str, &str); 20] = [
     ("pressure_1", "Pa"),
     ("pressure_2", "Pa"),
     ("pressure_3", "Pa"),
@@ -702,6 +731,8 @@ const OUTPUTS: [(&str, &str); 18] = [
     ("constraint_residual", "Pa"),
     ("displacement_from_flows", "m"),
     ("cavity_volume", "m^3"),
+    ("valve_1_response_time", "s"),
+    ("valve_2_response_time", "s"),
 ];
 
 impl DamperModel for Hydropneumatic {
@@ -710,7 +741,7 @@ impl DamperModel for Hydropneumatic {
     }
 
     fn n_states(&self) -> usize {
-        6
+        8
     }
 
     fn state_names(&self) -> Vec<String> {
@@ -721,6 +752,8 @@ impl DamperModel for Hydropneumatic {
             "gas_volume_incompressible_2",
             "valve_3_progress",
             "cavity_volume",
+            "valve_1_progress",
+            "valve_2_progress",
         ]
         .iter()
         .map(|s| s.to_string())
@@ -738,13 +771,55 @@ impl DamperModel for Hydropneumatic {
         true
     }
 
+    fn control_channels(&self) -> Vec<ControlChannel> {
+        let default = |open: bool| if open { 1.0 } else { 0.0 };
+        vec![
+            ControlChannel::new(
+                "valve_3",
+                "",
+                0.0,
+                "valve 3 command (the record's current channel): 1 open, soft spring \
+                 (accumulator 2 connected); 0 closed, stiff spring; open when > 0.5",
+            ),
+            ControlChannel::new(
+                "bypass_1",
+                "",
+                default(self.p.bypass_open[0]),
+                "bypass valve 1 command: 1 open, low damping (damper 1 short-circuited); \
+                 0 closed, high damping; open when > 0.5",
+            ),
+            ControlChannel::new(
+                "bypass_2",
+                "",
+                default(self.p.bypass_open[1]),
+                "bypass valve 2 command: 1 open, low damping (damper 2 short-circuited); \
+                 0 closed, high damping; open when > 0.5",
+            ),
+        ]
+    }
+
+    fn control_taps(&self) -> Vec<ControlTap> {
+        vec![
+            ControlTap {
+                channel: 1,
+                delay: 0.0,
+            },
+            ControlTap {
+                channel: 2,
+                delay: 0.0,
+            },
+        ]
+    }
+
     fn initial_state(&self, input: &ModelInput, y: &mut [f64]) {
         y[0] = self.p.ambient_temperature;
         y[1] = self.p.ambient_temperature;
         y[2] = self.p.gas_volume[0];
         y[3] = self.p.gas_volume[1];
-        y[4] = if input.u > 0.5 { SIGMA_OPEN } else { 0.0 };
         y[5] = 0.0;
+        for (&k, u) in SIGMA.iter().zip(Self::commands(input)) {
+            y[k] = if u > OPEN_THRESHOLD { SIGMA_OPEN } else { 0.0 };
+        }
     }
 
     fn derivatives(&self, input: &ModelInput, y: &[f64], dydt: &mut [f64]) {
@@ -753,19 +828,21 @@ impl DamperModel for Hydropneumatic {
         dydt[1] = self.temperature_rate(1, &s, y[1]);
         dydt[2] = s.q[0];
         dydt[3] = s.q[1];
-        let rate = 1.0 / self.response_time(&s);
-        dydt[4] = if input.u > 0.5 {
-            if y[4] < SIGMA_OPEN {
-                rate
+        dydt[5] = s.cavity_rate;
+        let tr = self.response_times(&s);
+        for ((&k, u), tr) in SIGMA.iter().zip(Self::commands(input)).zip(tr) {
+            dydt[k] = if u > OPEN_THRESHOLD {
+                if y[k] < SIGMA_OPEN {
+                    1.0 / tr
+                } else {
+                    0.0
+                }
+            } else if y[k] > 0.0 {
+                -1.0 / tr
             } else {
                 0.0
-            }
-        } else if y[4] > 0.0 {
-            -rate
-        } else {
-            0.0
-        };
-        dydt[5] = s.cavity_rate;
+            };
+        }
     }
 
     fn force(&self, input: &ModelInput, y: &[f64], outputs: &mut [f64]) -> f64 {
@@ -774,6 +851,7 @@ impl DamperModel for Hydropneumatic {
         let pv = self.p.vapour_pressure;
         let p2 = s.p2.max(pv);
         let p3 = s.p3.max(pv);
+        let tr = self.response_times(&s);
         let values = [
             s.p_acc[0].max(pv),
             p2,
@@ -786,13 +864,15 @@ impl DamperModel for Hydropneumatic {
             s.q[0],
             s.q[1],
             q,
-            self.bypass_fraction(0),
-            self.bypass_fraction(1),
+            s.f_bypass[0],
+            s.f_bypass[1],
             s.f3,
-            self.response_time(&s),
+            tr[2],
             s.residual,
             (y[2] - self.p.gas_volume[0] + y[3] - self.p.gas_volume[1] + y[5]) / self.p.piston_area,
             y[5].max(0.0),
+            tr[0],
+            tr[1],
         ];
         outputs.copy_from_slice(&values);
         -(p2 - self.p.atmospheric_pressure) * self.p.piston_area

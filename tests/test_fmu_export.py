@@ -14,7 +14,13 @@ from pathlib import Path
 import pytest
 
 from damperlab.errors import SheetError
-from damperlab.fmu import PLATFORM_FOLDER, export_fmu, instantiation_token, locate_library
+from damperlab.fmu import (
+    PLATFORM_FOLDER,
+    SUPPORTED_KINDS,
+    export_fmu,
+    instantiation_token,
+    locate_library,
+)
 
 REPO = Path(__file__).resolve().parents[1]
 SHEETS = REPO / "examples" / "dampers"
@@ -120,8 +126,10 @@ def test_bad_arguments_are_named(tmp_path):
         export_fmu(sheet, tmp_path / "a.fmu", fmi_version=4)
     with pytest.raises(ValueError, match="step"):
         export_fmu(sheet, tmp_path / "a.fmu", step=-1e-3)
-    with pytest.raises(ValueError, match="cannot be exported"):
-        export_fmu(SHEETS / "semi_active" / "mr_bouc_wen.toml", tmp_path / "a.fmu")
+    # Every model kind of the sheet loader is exported (no sheet is refused for its kind).
+    from damperlab.sheet.loader import MODELS
+
+    assert set(MODELS) <= set(SUPPORTED_KINDS)
     bad = tmp_path / "bad.toml"
     bad.write_text(SERIES.replace("c = 1500.0", "c = -1500.0"))
     with pytest.raises(SheetError, match="damper.c: -1500"):

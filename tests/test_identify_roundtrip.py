@@ -7,8 +7,6 @@ one parameter in twenty would otherwise fall outside by chance."""
 
 from __future__ import annotations
 
-import copy
-
 import numpy as np
 import pytest
 import tomllib
@@ -110,23 +108,7 @@ def test_adjustable_round_trip_sines_and_current_steps():
     assert r.overall["nrmse"] < 0.005
 
 
-def test_bouc_wen_round_trip():
-    text = (EXAMPLES / "dampers/semi_active/mr_bouc_wen.toml").read_text()
-    truth = tomllib.loads(text)
-    recs = [
-        simulated(text, sine_record(a, f, current=i), seed=10 * k + j)
-        for k, (a, f) in enumerate([(0.01, 2.5), (0.005, 1.0), (0.02, 0.5)])
-        for j, i in enumerate((0.0, 0.5, 1.0))
-    ]
-    free = ["alpha_a", "alpha_b", "c0_a", "c0_b", "c1_a", "k0"]
-    # Held at the data-derived start: the shape of z (gamma, beta, A, n: Spencer's),
-    # k1 and x0, and c1_b, which changes c1 by 1 % over the current range.
-    init = copy.deepcopy(truth)
-    r = fit("bouc_wen", recs, init=init | {"damper": {**init["damper"], **{
-        k: init["damper"][k] * 1.15 for k in free}}}, free=free)  # fmt: skip
-    assert r.converged
-    _check(r, truth)
-    assert r.overall["nrmse"] < 0.005
+# The Bouc-Wen round trip (n and eta free): tests/test_identify_bouc_wen_roundtrip.py.
 
 
 def test_bouc_wen_default_start_is_derived_from_the_data():

@@ -17,9 +17,11 @@ followed by the sheet bytes: :func:`instantiation_token` here and
 
 Variables (value references fixed by ``crates/damperlab-fmu/src/cosim.rs``):
 ``force`` [N] output (1), ``displacement`` [m] (2), ``velocity`` [m/s] (3) and,
-for models that read a valve command, ``current`` [A] (4) inputs, ``force_scale``
-[-] tunable parameter (5, default 1, multiplies the force), the model's named
-outputs (100 + i) and, in FMI 3.0, ``time`` [s] (0, independent). See docs/fmu.md.
+for models that read a valve command, its control channel 0 (4, ``current`` [A]
+for valve-current models) and further channels (10, 11, ...) inputs,
+``force_scale`` [-] tunable parameter (5, default 1, multiplies the force), the
+model's named outputs (100 + i) and, in FMI 3.0, ``time`` [s] (0, independent).
+See docs/fmu.md.
 
 The library is ``target/release/libdamperlab_fmu.so`` of this source tree
 (``make install`` builds it), or the file named by ``DAMPERLAB_FMU_LIB``.
@@ -35,10 +37,21 @@ from datetime import datetime, timezone
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
+from damperlab.control_channels import ControlChannel, control_channels
 from damperlab.sheet import load_sheet
 
 #: Model kinds the FMU library reads from a build sheet (crates/damperlab-fmu/src/sheet.rs).
-SUPPORTED_KINDS = ("linear", "lookup", "quadrant", "semi_active_linear", "twin_tube")
+SUPPORTED_KINDS = (
+    "linear",
+    "lookup",
+    "quadrant",
+    "semi_active_linear",
+    "twin_tube",
+    "adjustable",
+    "bouc_wen",
+    "monotube",
+    "hydropneumatic",
+)
 
 #: Binary name inside the FMU (``modelIdentifier``).
 MODEL_IDENTIFIER = "damperlab_fmu"
@@ -111,15 +124,25 @@ def locate_library() -> Path:
     return p
 
 
-def fmu_variables(outputs: list[tuple[str, str]], uses_control: bool) -> list[FmuVariable]:
-    """The FMU's variables (without ``time``) for a model with these outputs."""
+def fmu_variables(
+    outputs: list[tuple[str, str]],
+    uses_control: bool,
+    controls: list[ControlChannel] | None = None,
+) -> list[FmuVariable]:
+    """The FMU's variables (without ``time``) for a model with these outputs and
+    control channels (channel 0 at value reference 4, named ``current`` for a
+    valve-current model; channel ``k >= 1`` at ``10 + k - 1``)."""
+    if uses_control and not controls:
+        controls = [ControlChannel("current", "A", 0.0, "valve command current")]
+    controls = controls or []
     v = [
         FmuVariable("force", 1, "output", "N", "damper force, positive in tension (rebound)"),
         FmuVariable("displacement", 2, "input", "m", "stroke, positive in extension", 0.0),
         FmuVariable("velocity", 3, "input", "m/s", "stroke velocity, positive in extension", 0.0),
     ]
-    if uses_control:
-        v.append(FmuVariable("current", 4, "input", "A", "valve command current", 0.0))
+    for k, ch in enumerate(controls):
+        vr = 4 if k == 0 else 10 + k - 1
+        v.append(FmuVariable(ch.name, vr, "input", ch.unit, ch.description, ch.default))
     v.append(
         FmuVariable("force_scale", 5, "parameter", "", "factor on the force output", 1.0, "tunable")
     )
@@ -272,7 +295,9 @@ def export_fmu(
     model = sheet.build()
     sheet_bytes = Path(sheet_path).read_bytes()
     token = instantiation_token(sheet_bytes)
-    variables = fmu_variables(list(model.outputs), bool(model.uses_control))
+    variables = fmu_variables(
+        list(model.outputs), bool(model.uses_control), control_channels(model)
+    )
     stamp = datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
     description = str(sheet.damper.get("description", f"damperlab {sheet.model_kind} damper"))
     xml = model_description(

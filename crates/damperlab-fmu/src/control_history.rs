@@ -78,10 +78,14 @@ impl ControlHistory {
         if tq <= first.t {
             return first.u;
         }
+        // A query within a millionth of a segment before the next segment's start
+        // belongs to that segment: the solver's stage times `t_k + c h - T0` round
+        // to either side of a start when `T0` is a whole number of steps, and a
+        // held command would otherwise be read from the step before.
         let mut s = first;
         for i in 1..self.len {
             let next = self.get(i);
-            if next.t > tq {
+            if next.t > tq + 1e-6 * (next.t - s.t) {
                 break;
             }
             s = next;
@@ -106,5 +110,24 @@ mod tests {
             assert!((h.at(tq, 0.0) - expect).abs() < 1e-12);
         }
         assert!(!h.overflowed);
+    }
+
+    #[test]
+    fn a_query_rounded_below_a_segment_start_reads_that_segment() {
+        // Held commands (no derivative) over 1 ms steps, dead time 3 steps.
+        let mut h = ControlHistory::new(16);
+        let delay = 3e-3;
+        let mut t = 0.0_f64;
+        for k in 0..10 {
+            h.push(t, k as f64, 0.0, t - delay);
+            t += 1e-3;
+        }
+        // t accumulated in steps: t - delay lands just beside the start of step 6.
+        let tq = (t - 1e-3) - delay;
+        assert_eq!(h.at(tq, 0.0), 6.0);
+        assert_eq!(h.at(tq - 1e-12, 0.0), 6.0);
+        // The next start: the same, and well before it the segment before.
+        assert_eq!(h.at(tq + 1e-3 - 1e-12, 0.0), 7.0);
+        assert_eq!(h.at(tq + 1e-3 - 1e-5, 0.0), 6.0);
     }
 }

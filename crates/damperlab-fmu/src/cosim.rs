@@ -549,6 +549,8 @@ mod tests {
         s.set(VR_VELOCITY, v[0]).unwrap();
         s.set(VR_CURRENT, u[0]).unwrap();
         s.initialize();
+        // As fmi2ExitInitializationMode: inputs set from now on are step inputs.
+        s.state = State::Stepping;
         let mut fmu = vec![s.get(VR_FORCE).unwrap()];
         for k in 0..n {
             s.do_step(t[k], h).unwrap();

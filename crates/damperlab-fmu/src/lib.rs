@@ -11,14 +11,20 @@
 //! - [`fmi3`]: the FMI 3.0 API (co-simulation; the model-exchange and
 //!   scheduled-execution functions are exported and return `fmi3Error`);
 //! - [`cosim`]: the slave both share (variables, state machine, step);
-//! - [`stepper`]: allocation-free integration inside a communication step.
+//! - [`stepper`]: allocation-free integration inside a communication step;
+//! - [`glibc_compat`]: the glibc floor 2.28 of the shared library.
 
 pub mod control_history;
 pub mod cosim;
 pub mod fmi2;
 pub mod fmi3;
+pub mod glibc_compat;
 pub mod instance;
 pub mod sheet;
+pub mod sheet_adjustable;
+pub mod sheet_bouc_wen;
+pub mod sheet_hydropneumatic;
+pub mod sheet_monotube;
 pub mod sheet_twin_tube;
 pub mod stepper;
 pub mod token;

@@ -3,7 +3,9 @@
 //!
 //! It mirrors the Python sheet modules `python/damperlab/sheet/{linear,lookup,
 //! quadrant,semi_active_linear}.py`: the same keys, the same defaults, unknown
-//! keys refused; `twin_tube` is read by [`crate::sheet_twin_tube`]. The value rules themselves are the core's (`ParamError`), so a
+//! keys refused; `twin_tube` is read by [`crate::sheet_twin_tube`], `hydropneumatic` by
+//! [`crate::sheet_hydropneumatic`], `adjustable` by [`crate::sheet_adjustable`],
+//! `bouc_wen` by [`crate::sheet_bouc_wen`] and `monotube` by [`crate::sheet_monotube`]. The value rules themselves are the core's (`ParamError`), so a
 //! sheet the Python loader refuses is refused here with the same key path.
 
 use damperlab_core::components::coulomb_friction::CoulombFriction;
@@ -12,8 +14,9 @@ use damperlab_core::models::{
     LinearDamper, LinearParams, LookupDamper, LookupParams, QuadrantDamper, QuadrantGroup,
     QuadrantParams, SemiActiveLinear, SemiActiveLinearParams,
 };
+use damperlab_core::param::format_value;
 use damperlab_core::table::{Extrapolation, Interpolation};
-use damperlab_core::DamperModel;
+use damperlab_core::{DamperModel, ParamError};
 use toml::{Table, Value};
 
 /// Atmospheric pressure default of `[damper.gas]`, Pa.
@@ -22,9 +25,13 @@ const P_ATM: f64 = 101_325.0;
 const V_SMOOTH: f64 = 1e-5;
 
 /// The model kinds this reader builds.
-pub const KINDS: [&str; 5] = [
+pub const KINDS: [&str; 9] = [
+    "adjustable",
+    "bouc_wen",
+    "hydropneumatic",
     "linear",
     "lookup",
+    "monotube",
     "quadrant",
     "semi_active_linear",
     "twin_tube",
@@ -113,6 +120,12 @@ pub fn build_from_text(text: &str) -> Result<SheetModel, String> {
             Box::new(SemiActiveLinear::new(params))
         }
         "twin_tube" => crate::sheet_twin_tube::build(damper).map_err(|e| format!("damper.{e}"))?,
+        "hydropneumatic" => {
+            crate::sheet_hydropneumatic::build(damper).map_err(|e| format!("damper.{e}"))?
+        }
+        "adjustable" => crate::sheet_adjustable::build(damper)?,
+        "bouc_wen" => crate::sheet_bouc_wen::build(damper)?,
+        "monotube" => crate::sheet_monotube::build(damper)?,
         other => {
             return Err(format!(
                 "damper.model: '{other}' is not a model this FMU library builds (known: {})",
@@ -123,7 +136,92 @@ pub fn build_from_text(text: &str) -> Result<SheetModel, String> {
     Ok(SheetModel { name, model })
 }
 
-fn only_keys(t: &Table, prefix: &str, known: &[&str]) -> Result<(), String> {
+/// Keys every `[damper]` table may have besides its model's.
+pub(crate) const COMMON: [&str; 3] = ["name", "model", "description"];
+
+/// A bound of a number field, as in the Python schema
+/// (`damperlab.sheet.schema.Number(gt=, ge=, le=, lt=)`).
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Bound {
+    /// `> x`.
+    Gt(f64),
+    /// `>= x`.
+    Ge(f64),
+    /// `<= x`.
+    Le(f64),
+    /// `< x`.
+    Lt(f64),
+}
+
+/// The number `key` of `t` (`None` when absent), checked finite and within
+/// `bounds` with the Python schema's messages (`damper.k0: -1 N/m must be >= 0`).
+pub(crate) fn bounded(
+    t: &Table,
+    key: &str,
+    prefix: &str,
+    unit: &str,
+    bounds: &[Bound],
+) -> Result<Option<f64>, String> {
+    let Some(v) = number(t, key, prefix)? else {
+        return Ok(None);
+    };
+    let path = format!("{prefix}{key}");
+    if !v.is_finite() {
+        return Err(ParamError::new(path, v, unit, "must be a finite number").to_string());
+    }
+    for b in bounds {
+        let (ok, op, x) = match *b {
+            Bound::Gt(x) => (v > x, ">", x),
+            Bound::Ge(x) => (v >= x, ">=", x),
+            Bound::Le(x) => (v <= x, "<=", x),
+            Bound::Lt(x) => (v < x, "<", x),
+        };
+        if !ok {
+            let rule = format!("must be {op} {}", format_value(x));
+            return Err(ParamError::new(path, v, unit, &rule).to_string());
+        }
+    }
+    Ok(Some(v))
+}
+
+/// [`bounded`] for a key without a default: absent is an error.
+pub(crate) fn required(
+    t: &Table,
+    key: &str,
+    prefix: &str,
+    unit: &str,
+    bounds: &[Bound],
+) -> Result<f64, String> {
+    bounded(t, key, prefix, unit, bounds)?.ok_or_else(|| {
+        if unit.is_empty() {
+            format!("{prefix}{key}: is required")
+        } else {
+            format!("{prefix}{key}: is required ({unit})")
+        }
+    })
+}
+
+/// The text `key` of `t`, one of `choices`, `default` when absent.
+pub(crate) fn choice(
+    t: &Table,
+    key: &str,
+    prefix: &str,
+    default: &str,
+    choices: &[&str],
+) -> Result<String, String> {
+    let s = text_of(t, key, prefix)?.unwrap_or_else(|| default.to_string());
+    if choices.contains(&s.as_str()) {
+        Ok(s)
+    } else {
+        let known: Vec<String> = choices.iter().map(|c| format!("'{c}'")).collect();
+        Err(format!(
+            "{prefix}{key}: '{s}' must be one of {}",
+            known.join(", ")
+        ))
+    }
+}
+
+pub(crate) fn only_keys(t: &Table, prefix: &str, known: &[&str]) -> Result<(), String> {
     for k in t.keys() {
         if !known.contains(&k.as_str()) {
             return Err(format!(
@@ -135,7 +233,11 @@ fn only_keys(t: &Table, prefix: &str, known: &[&str]) -> Result<(), String> {
     Ok(())
 }
 
-fn table<'a>(t: &'a Table, key: &str, prefix: &str) -> Result<Option<&'a Table>, String> {
+pub(crate) fn table<'a>(
+    t: &'a Table,
+    key: &str,
+    prefix: &str,
+) -> Result<Option<&'a Table>, String> {
     match t.get(key) {
         None => Ok(None),
         Some(Value::Table(x)) => Ok(Some(x)),
@@ -143,7 +245,7 @@ fn table<'a>(t: &'a Table, key: &str, prefix: &str) -> Result<Option<&'a Table>,
     }
 }
 
-fn text_of(t: &Table, key: &str, prefix: &str) -> Result<Option<String>, String> {
+pub(crate) fn text_of(t: &Table, key: &str, prefix: &str) -> Result<Option<String>, String> {
     match t.get(key) {
         None => Ok(None),
         Some(Value::String(s)) => Ok(Some(s.clone())),
@@ -151,7 +253,7 @@ fn text_of(t: &Table, key: &str, prefix: &str) -> Result<Option<String>, String>
     }
 }
 
-fn as_number(v: &Value) -> Option<f64> {
+pub(crate) fn as_number(v: &Value) -> Option<f64> {
     match v {
         Value::Float(f) => Some(*f),
         Value::Integer(i) => Some(*i as f64),
@@ -159,7 +261,7 @@ fn as_number(v: &Value) -> Option<f64> {
     }
 }
 
-fn number(t: &Table, key: &str, prefix: &str) -> Result<Option<f64>, String> {
+pub(crate) fn number(t: &Table, key: &str, prefix: &str) -> Result<Option<f64>, String> {
     match t.get(key) {
         None => Ok(None),
         Some(v) => as_number(v)
@@ -168,7 +270,7 @@ fn number(t: &Table, key: &str, prefix: &str) -> Result<Option<f64>, String> {
     }
 }
 
-fn numbers(t: &Table, key: &str, prefix: &str) -> Result<Vec<f64>, String> {
+pub(crate) fn numbers(t: &Table, key: &str, prefix: &str) -> Result<Vec<f64>, String> {
     match t.get(key) {
         None => Err(format!("{prefix}{key}: is required")),
         Some(Value::Array(a)) => a

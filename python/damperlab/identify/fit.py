@@ -8,7 +8,9 @@ record, :func:`write_fit` the result to a folder.
 - ``adjustable`` (seed 001): module by module (:mod:`.adjustable_fit`), initial
   sheet from the data unless ``init`` is given.
 - ``bouc_wen``: initial guess from the data (:mod:`.bouc_wen_fit`), then nonlinear
-  least squares on the default keys.
+  least squares on the default keys (``eta`` only with current steps; ``a`` held,
+  the gauge of ``z``, said in the stages), solved in shape coordinates
+  (:func:`.bouc_wen_fit.fit_bouc_wen`).
 - any other kind (``linear``, physical models...): ``init`` is required and
   ``free`` lists the keys to fit (key paths of the sheet, e.g.
   ``damper.rebound.c``); bounds default to the sheet schema's rules.
@@ -33,7 +35,13 @@ from damperlab.identify.adjustable_fit import (
     initial_adjustable,
     normalise_scaled,
 )
-from damperlab.identify.bouc_wen_fit import DEFAULT_FREE, bouc_wen_bounds, initial_bouc_wen
+from damperlab.identify.bouc_wen_fit import (
+    bouc_wen_bounds,
+    default_free,
+    fit_bouc_wen,
+    held_note,
+    initial_bouc_wen,
+)
 from damperlab.identify.keys import FreeKeyError, expand
 from damperlab.identify.least_squares_fit import fit_keys
 from damperlab.identify.metrics import force_metrics
@@ -167,7 +175,7 @@ def fit(
         if free is not None:
             keys = _expand_free(data, free)
         elif model_kind == "bouc_wen":
-            keys = [f"damper.{k}" for k in DEFAULT_FREE]
+            keys = [f"damper.{k}" for k in default_free(fd)]
         elif model_kind == "adjustable":
             keys = None  # the module stages choose
         elif model_kind == "quadrant":
@@ -219,10 +227,13 @@ def fit(
                 ) or _schema_bounds(model_kind, k)
                 lo.append(float(b[0]))
                 hi.append(float(b[1]))
-            kf = fit_keys(data, fd, keys, lo, hi, max_nfev=max_nfev)
+            bw = model_kind == "bouc_wen"
+            kf = (fit_bouc_wen if bw else fit_keys)(data, fd, keys, lo, hi, max_nfev=max_nfev)
             data, params = kf.data, kf.params
             converged, message, nfev = kf.converged, kf.message, kf.nfev
             stages.append(f"least squares on {len(keys)} keys: {kf.message}")
+            if bw and (note := held_note(data["damper"], keys)):
+                stages.append(note)
     for p in params:
         initial_values[p.key] = p.initial
     data.setdefault("schema", 1)

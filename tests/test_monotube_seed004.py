@@ -30,23 +30,58 @@ def rows():
     return V.paper_comparison()
 
 
-def test_top_speed_forces_within_20_percent_of_the_paper(rows):
-    top = [r for r in rows if "0.4" in r.quantity]
-    assert len(top) == 4
-    for r in top:
-        assert abs(r.error) < 0.20, (r.configuration, r.quantity, r.model_N, r.paper_N)
+def test_every_force_within_10_percent_of_the_paper(rows):
+    # Section 5, damper 1: one set of chosen parameters (fitted by
+    # examples/validation/seed004_fit.py) for needle closed and open.
+    assert len(rows) == 6
+    for r in rows:
+        assert abs(r.error) < 0.10, (r.configuration, r.quantity, r.model_N, r.paper_N)
+    # The low-speed and compression pairs fit closer; the rebound pair at
+    # 0.4 m/s is what limits (docs/validation/seed004_monotube.md).
+    for r in rows:
+        if "rebound" not in r.quantity:
+            assert abs(r.error) < 0.06, (r.configuration, r.quantity, r.model_N, r.paper_N)
 
 
-def test_low_speed_forces_and_the_needle_effect(rows):
-    # The needle-open low-speed force cannot be met together with the closed
-    # one by the needle area of Eq. 8 (see docs/validation/seed004_monotube.md):
-    # within 35 %, and the needle lowers every force as in the paper.
-    low = {r.configuration: r for r in rows if "low" in r.quantity}
-    for r in low.values():
-        assert abs(r.error) < 0.35, (r.configuration, r.model_N, r.paper_N)
+def test_the_needle_lowers_every_force(rows):
     by = {(r.configuration, r.quantity): r.model_N for r in rows}
     for q in ("low-speed maximum", "compression at 0.4 m/s", "rebound at 0.4 m/s"):
         assert by[("damper 1, needle open", q)] < by[("damper 1, needle closed", q)]
+    # With the needle open the low-speed force falls to about a third (369 -> 128 N).
+    ratio = (
+        by[("damper 1, needle open", "low-speed maximum")]
+        / by[("damper 1, needle closed", "low-speed maximum")]
+    )
+    assert 0.3 < ratio < 0.45, ratio
+
+
+def test_closed_and_open_sheets_differ_in_the_clicks_only():
+    closed = V.damper_section("seed004_damper1_closed.toml")
+    opened = V.damper_section("seed004_damper1_open.toml")
+    assert (closed["needle"]["clicks"], opened["needle"]["clicks"]) == (0, 30)
+    for d in (closed, opened):
+        for key in ("name", "description"):
+            d.pop(key, None)
+        d["needle"].pop("clicks")
+    assert closed == opened
+
+
+@pytest.mark.parametrize(
+    "sheet",
+    ["seed004_damper1_closed.toml", "seed004_damper1_open.toml", "seed004_damper2_open.toml"],
+)
+def test_chosen_discharge_coefficients_are_physically_plausible(sheet):
+    d = V.damper_section(sheet)
+    cds = [
+        d["needle"]["cd_rebound"],
+        d["needle"]["cd_compression"],
+        d["rebound_valve"]["discharge_coefficient"],
+        d["compression_valve"]["discharge_coefficient"],
+        d["bleed"]["discharge_coefficient"],
+    ]
+    assert all(0.5 <= cd <= 0.9 for cd in cds), cds
+    for key in ("rebound_valve", "compression_valve"):
+        assert 0.0 <= d[key]["preload"] <= 0.4e-3
 
 
 def test_the_document_holds_the_computed_table(rows):

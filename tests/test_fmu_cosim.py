@@ -414,11 +414,11 @@ def test_fmpy_example_runs(tmp_path):
 
 
 def test_twin_tube_matches_damperlab_run_step_by_step(tmp_path):
-    """The stiff physical model (Radau5 inside each step). Co-simulation restarts the
-    solver at every communication point; damperlab run the same way (one
-    ``simulate`` per step, carrying the state) agrees to solver precision, and the
-    continuous run within 2 % of the peak force (a restart at a valve transition,
-    the velocity reversal, costs the implicit solver one sample of accuracy)."""
+    """The stiff physical model (Radau5 inside each step, carried from step to step:
+    step size, Jacobian and LU are kept across communication points). It agrees with
+    the continuous damperlab run to 1e-4 of the peak force at every sample; the run
+    restarted at every sample (the FMU's old behaviour) loses one sample of accuracy
+    at the velocity reversal, where the check valves switch."""
     sheet = SHEETS / "twin_tube_compact_rear.toml"
     if not sheet.is_file():
         pytest.skip(f"{sheet} is absent")
@@ -443,6 +443,7 @@ def test_twin_tube_matches_damperlab_run_step_by_step(tmp_path):
         state = r["final_state"]
         stepped.append(r["force"][1])
     scale = np.max(np.abs(ref))
-    np.testing.assert_allclose(force, stepped, rtol=0, atol=1e-4 * scale)
-    np.testing.assert_allclose(force, ref, rtol=0, atol=0.02 * scale)
-    assert np.median(np.abs(force - ref)) < 1e-4 * scale
+    np.testing.assert_allclose(force, ref, rtol=0, atol=1e-4 * scale)
+    assert np.median(np.abs(force - ref)) < 1e-5 * scale
+    # The restarted run is the less accurate one (the FMU is closer to the truth).
+    np.testing.assert_allclose(force, stepped, rtol=0, atol=0.02 * scale)

@@ -6,19 +6,29 @@
 //! - `DormandPrince(settings)` (and `Auto`): the adaptive Dormand-Prince 5(4)
 //!   pair with the model's tolerances; the step size found in one communication
 //!   step carries over to the next, the last sub-step lands on the step end;
-//! - `Radau5(settings)`: the core's Radau IIA solver on `[t, t + H]` (its work
-//!   arrays are built per call: this is the one path that allocates per step).
+//! - `Radau5(settings)`: the core's Radau IIA integrator
+//!   ([`Radau5Integrator`]), made once with its work arrays; it carries its
+//!   step size, Jacobian and LU factors, Newton convergence factor and
+//!   step-size controller memory from one communication step to the next, its
+//!   steps are at most `min(h_max, H)` long and the last one lands on the step
+//!   end. A reset forgets what it carries.
 //!
 //! Dormand-Prince coefficients: the core's `integrators::dopri5_tableau`.
 
 use damperlab_core::integrators::dopri5_tableau::*;
-use damperlab_core::integrators::{OdeSystem, Radau5, Solver, SolverSettings};
+use damperlab_core::integrators::{OdeSystem, Radau5Integrator, SolverSettings, SolverStats};
 use damperlab_core::{DamperModel, SolverChoice};
 
 enum Method {
-    Rk4 { h: f64 },
+    Rk4 {
+        h: f64,
+    },
     Dopri(SolverSettings),
-    Radau(SolverSettings),
+    Radau {
+        /// The model's settings (`h_max` before the limit to the step).
+        base: SolverSettings,
+        integ: Box<Radau5Integrator>,
+    },
 }
 
 /// Advances a state vector over communication steps.
@@ -31,6 +41,9 @@ pub struct Stepper {
     y_new: Vec<f64>,
     /// Sub-steps taken in the last call (accepted + rejected).
     pub last_steps: u64,
+    /// Work counters of the last call of the Radau5 integrator (`None` for the
+    /// explicit methods).
+    pub last_stats: Option<SolverStats>,
 }
 
 impl Stepper {
@@ -50,8 +63,11 @@ impl Stepper {
                 Method::Dopri(s)
             }
             SolverChoice::Radau5(s) => {
-                Radau5::new(s.clone()).map_err(|e| e.to_string())?;
-                Method::Radau(s)
+                let integ = Radau5Integrator::new(s.clone(), n).map_err(|e| e.to_string())?;
+                Method::Radau {
+                    base: s,
+                    integ: Box::new(integ),
+                }
             }
         };
         let z = || vec![0.0; n];
@@ -62,6 +78,7 @@ impl Stepper {
             y_stage: z(),
             y_new: z(),
             last_steps: 0,
+            last_stats: None,
         })
     }
 
@@ -70,14 +87,19 @@ impl Stepper {
         match self.method {
             Method::Rk4 { .. } => "rk4",
             Method::Dopri(_) => "dopri5",
-            Method::Radau(_) => "radau5",
+            Method::Radau { .. } => "radau5",
         }
     }
 
-    /// Forgets the carried step size (after a reset).
+    /// Forgets the carried step size (after a reset), and for Radau5 the
+    /// Jacobian, LU factors and controller memory too.
     pub fn reset(&mut self) {
         self.h_next = 0.0;
         self.last_steps = 0;
+        self.last_stats = None;
+        if let Method::Radau { integ, .. } = &mut self.method {
+            integ.reset();
+        }
     }
 
     /// Integrates `y` from `t0` to `t1 > t0` in place.
@@ -89,12 +111,13 @@ impl Stepper {
         y: &mut [f64],
     ) -> Result<(), String> {
         self.last_steps = 0;
+        self.last_stats = None;
         if y.is_empty() || t1 <= t0 {
             return Ok(());
         }
-        match &self.method {
+        match &mut self.method {
             Method::Rk4 { h } => {
-                let n_sub = ((t1 - t0) / h).ceil().max(1.0);
+                let n_sub = ((t1 - t0) / *h).ceil().max(1.0);
                 let hs = (t1 - t0) / n_sub;
                 let n_sub = n_sub as u64;
                 for i in 0..n_sub {
@@ -108,21 +131,21 @@ impl Stepper {
                 let s = s.clone_light();
                 self.dopri(sys, t0, t1, y, &s)
             }
-            Method::Radau(s) => {
-                let mut settings = s.clone();
-                settings.h_max = settings.h_max.min(t1 - t0);
-                settings.h_min = settings.h_min.min(settings.h_max);
-                let mut solver = Radau5::new(settings).map_err(|e| e.to_string())?;
-                let mut last = std::mem::take(&mut self.y_new);
-                let r = solver.solve(sys, y, &[t0, t1], &mut |i, yi| {
-                    if i == 1 {
-                        last.copy_from_slice(yi);
-                    }
-                });
-                let stats = r.map_err(|e| e.to_string());
-                y.copy_from_slice(&last);
-                self.y_new = last;
-                self.last_steps = stats?.accepted;
+            Method::Radau { base, integ } => {
+                // Steps no longer than the communication step (SolverSettings
+                // holds no heap data: the copy allocates nothing).
+                let h_max = base.h_max.min(t1 - t0);
+                let h_min = base.h_min.min(h_max);
+                let current = integ.settings();
+                if current.h_max != h_max || current.h_min != h_min {
+                    let mut settings = base.clone();
+                    settings.h_max = h_max;
+                    settings.h_min = h_min;
+                    integ.set_settings(settings).map_err(|e| e.to_string())?;
+                }
+                let stats = integ.advance(sys, t0, t1, y).map_err(|e| e.to_string())?;
+                self.last_steps = stats.accepted + stats.rejected;
+                self.last_stats = Some(stats);
                 check_finite(y, t1)
             }
         }
@@ -312,5 +335,182 @@ mod tests {
         }
         let exact = (-50.0_f64 * 0.1).exp();
         assert!((y[0] - exact).abs() < 1e-7, "{} vs {exact}", y[0]);
+    }
+
+    const TWIN_TUBE: &str = include_str!("../../../examples/dampers/twin_tube_compact_rear.toml");
+
+    /// A model under a stroke held constant across each communication step (the
+    /// FMU's inputs without derivatives).
+    struct Held<'a> {
+        model: &'a dyn damperlab_core::DamperModel,
+        x: f64,
+        v: f64,
+    }
+
+    impl Held<'_> {
+        fn input(&self, t: f64) -> damperlab_core::ModelInput {
+            damperlab_core::ModelInput {
+                t,
+                x: self.x,
+                v: self.v,
+                ..Default::default()
+            }
+        }
+    }
+
+    impl OdeSystem for Held<'_> {
+        fn dim(&self) -> usize {
+            self.model.n_states()
+        }
+        fn rhs(&mut self, t: f64, y: &[f64], d: &mut [f64]) {
+            self.model.derivatives(&self.input(t), y, d);
+        }
+        fn jacobian(&mut self, t: f64, y: &[f64], j: &mut [f64]) -> bool {
+            self.model.jacobian(&self.input(t), y, j)
+        }
+    }
+
+    /// Runs `steps` communication steps of 1 ms of a 1.5 Hz, 40 mm sine and
+    /// returns the state after each.
+    fn run_sine(
+        model: &dyn damperlab_core::DamperModel,
+        steps: usize,
+        mut step: impl FnMut(&mut Held<'_>, f64, f64, &mut [f64]),
+    ) -> Vec<Vec<f64>> {
+        let w = 2.0 * std::f64::consts::PI * 1.5;
+        let mut y = vec![0.0; model.n_states()];
+        model.initial_state(&damperlab_core::ModelInput::default(), &mut y);
+        let mut out = Vec::with_capacity(steps);
+        let mut t = 0.0;
+        for k in 0..steps {
+            let tk = k as f64 * 1e-3;
+            let mut sys = Held {
+                model,
+                x: 0.04 * (w * tk).sin(),
+                v: 0.04 * w * (w * tk).cos(),
+            };
+            let t1 = t + 1e-3;
+            step(&mut sys, t, t1, &mut y);
+            out.push(y.clone());
+            t = t1;
+        }
+        out
+    }
+
+    /// The twin tube on Radau5 with the integrator carried across 400 steps of
+    /// 1 ms (through two velocity reversals and the valve openings): its forces
+    /// match those of a reference integrated afresh in every step to rtol =
+    /// 1e-10 to within 0.05 N of about 1 kN.
+    #[test]
+    fn radau_matches_a_tight_reference_over_many_steps() {
+        let model = crate::sheet::build_from_text(TWIN_TUBE).unwrap().model;
+        let m = model.as_ref();
+        let mut st = Stepper::new(m).unwrap();
+        assert_eq!(st.name(), "radau5");
+        let mut steps = 0;
+        let carried = run_sine(m, 400, |sys, t0, t1, y| {
+            st.advance(sys, t0, t1, y).unwrap();
+            let stats = st.last_stats.unwrap();
+            assert_eq!(st.last_steps, stats.accepted + stats.rejected);
+            steps += stats.accepted;
+        });
+        assert!(steps >= 400);
+        let reference = run_sine(m, 400, |sys, t0, t1, y| {
+            let mut solver = damperlab_core::integrators::Radau5::new(SolverSettings {
+                rtol: 1e-10,
+                atol: 1e-12,
+                h_max: t1 - t0,
+                ..SolverSettings::default()
+            })
+            .unwrap();
+            let mut end = y.to_vec();
+            use damperlab_core::integrators::Solver;
+            solver
+                .solve(sys, y, &[t0, t1], &mut |i, v| {
+                    if i == 1 {
+                        end.copy_from_slice(v)
+                    }
+                })
+                .unwrap();
+            y.copy_from_slice(&end);
+        });
+        let w = 2.0 * std::f64::consts::PI * 1.5;
+        let (mut max_df, mut max_f) = (0.0_f64, 0.0_f64);
+        let mut outputs = vec![0.0; m.outputs().len()];
+        for k in 0..400 {
+            let t1 = (k + 1) as f64 * 1e-3;
+            let tk = k as f64 * 1e-3;
+            let input = damperlab_core::ModelInput {
+                t: t1,
+                x: 0.04 * (w * tk).sin(),
+                v: 0.04 * w * (w * tk).cos(),
+                ..Default::default()
+            };
+            let f = m.force(&input, &carried[k], &mut outputs);
+            let f_ref = m.force(&input, &reference[k], &mut outputs);
+            max_df = max_df.max((f - f_ref).abs());
+            max_f = max_f.max(f_ref.abs());
+        }
+        eprintln!("max |F - F_ref| = {max_df:.2e} N of max |F| = {max_f:.0} N");
+        assert!(max_f > 300.0, "the stroke must load the damper: {max_f} N");
+        assert!(max_df < 0.05, "max |F - F_ref| = {max_df} N");
+    }
+
+    /// After `reset` the stepper repeats, bit for bit, what a new one does.
+    #[test]
+    fn radau_reset_repeats_a_new_stepper() {
+        let model = crate::sheet::build_from_text(TWIN_TUBE).unwrap().model;
+        let m = model.as_ref();
+        let mut st = Stepper::new(m).unwrap();
+        let first = run_sine(m, 120, |sys, t0, t1, y| st.advance(sys, t0, t1, y).unwrap());
+        st.reset();
+        assert_eq!((st.last_steps, st.last_stats), (0, None));
+        let again = run_sine(m, 120, |sys, t0, t1, y| st.advance(sys, t0, t1, y).unwrap());
+        let mut fresh_stepper = Stepper::new(m).unwrap();
+        let fresh = run_sine(m, 120, |sys, t0, t1, y| {
+            fresh_stepper.advance(sys, t0, t1, y).unwrap()
+        });
+        assert_eq!(first, again);
+        assert_eq!(first, fresh);
+    }
+
+    /// The steps are limited to the communication step, which may change from
+    /// one call to the next; the carried step follows it.
+    #[test]
+    fn radau_steps_are_limited_to_the_communication_step() {
+        let model = crate::sheet::build_from_text(TWIN_TUBE).unwrap().model;
+        let m = model.as_ref();
+        let mut st = Stepper::new(m).unwrap();
+        let mut y = vec![0.0; m.n_states()];
+        m.initial_state(&damperlab_core::ModelInput::default(), &mut y);
+        let mut sys = Held {
+            model: m,
+            x: 0.0,
+            v: 0.05,
+        };
+        let limits = |st: &Stepper| match &st.method {
+            Method::Radau { integ, .. } => (integ.settings().h_max, integ.next_step().unwrap()),
+            _ => unreachable!(),
+        };
+        let mut t = 0.0;
+        // At constant velocity the pressures settle and the step grows to H.
+        for _ in 0..20 {
+            st.advance(&mut sys, t, t + 0.1, &mut y).unwrap();
+            t += 0.1;
+        }
+        let (h_max, next) = limits(&st);
+        assert!((h_max - 0.1).abs() < 1e-12, "h_max {h_max}");
+        assert!(next <= h_max && next > 0.05, "next step {next}");
+        assert_eq!(st.last_stats.unwrap().accepted, 1);
+        for _ in 0..5 {
+            st.advance(&mut sys, t, t + 1e-4, &mut y).unwrap();
+            t += 1e-4;
+            let (h_max, next) = limits(&st);
+            assert!(
+                (h_max - 1e-4).abs() < 1e-15 && next <= h_max,
+                "{h_max} {next}"
+            );
+        }
+        assert!(y.iter().all(|v| v.is_finite()));
     }
 }

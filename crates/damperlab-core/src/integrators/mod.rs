@@ -13,7 +13,7 @@ mod radau5;
 mod rk4;
 
 pub use dopri5::DormandPrince;
-pub use radau5::Radau5;
+pub use radau5::{Radau5, Radau5Integrator};
 pub use rk4::Rk4;
 
 use std::fmt;

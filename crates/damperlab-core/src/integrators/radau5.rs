@@ -75,7 +75,9 @@ const TOL_EXPONENT: f64 = 2.0 / 3.0;
 /// factorisation of an `n × n` matrix; each Newton iteration three
 /// right-hand-side evaluations and two forward/back substitutions. All work
 /// arrays are allocated once per [`Solver::solve`] call; nothing is allocated
-/// in the step loop.
+/// in the step loop. To integrate over many short intervals (co-simulation
+/// steps) without starting afresh and allocating each time, use a
+/// [`Radau5Integrator`] ([`Radau5::integrator`]).
 ///
 /// A fixed-step mode, useful for convergence studies, is obtained with
 /// `h_init = Some(h)`, `h_max = h` and tolerances so loose that no step is
@@ -283,7 +285,8 @@ enum Newton {
     NonFinite { component: usize },
 }
 
-/// Work arrays of one `solve` call.
+/// Work arrays of one `solve` call or of one [`Radau5Integrator`].
+#[derive(Clone)]
 struct Work {
     n: usize,
     /// State at the current time `t`.
@@ -330,13 +333,12 @@ struct Work {
 }
 
 impl Work {
-    fn new(y0: &[f64]) -> Self {
-        let n = y0.len();
+    fn new(n: usize) -> Self {
         let z = || vec![0.0; n];
         let zz = || vec![0.0; n * n];
         Self {
             n,
-            y: y0.to_vec(),
+            y: z(),
             f0: z(),
             y_new: z(),
             f_new: z(),
@@ -670,6 +672,516 @@ fn initial_step(
     (100.0 * h0).min(h1).min(h_max)
 }
 
+/// Internal tolerances of RADAU5 derived from the settings.
+#[derive(Debug, Clone, Copy)]
+struct Tolerances {
+    /// `rtol' = 0.1 rtol^(2/3)`.
+    rtol: f64,
+    /// `atol' = rtol' · atol / rtol`.
+    atol: f64,
+    /// Newton tolerance `κ`.
+    fnewt: f64,
+    /// `0.9 (1 + 2 NIT)` of the step-size safety factor.
+    cfac: f64,
+}
+
+impl Tolerances {
+    fn new(s: &SolverSettings) -> Self {
+        let rtol = 0.1 * s.rtol.powf(TOL_EXPONENT);
+        let atol = rtol * (s.atol / s.rtol);
+        let fnewt = (10.0 * UROUND / rtol).max(0.03_f64.min(rtol.sqrt()));
+        let cfac = SAFE * f64::from(1 + 2 * NIT);
+        Self {
+            rtol,
+            atol,
+            fnewt,
+            cfac,
+        }
+    }
+}
+
+/// Growth per call of the restart step of [`Radau5Integrator`] while the first
+/// steps of the calls converge.
+const RESTART_GROWTH: f64 = 4.0;
+
+/// Relative difference of two step sizes below which [`Radau5Integrator::advance`]
+/// reuses the LU factors of one for the other: the round-off in `t1 - t0` of
+/// successive intervals of the same length must not force a factorisation.
+const LU_REUSE_REL: f64 = 1e-8;
+
+/// The state of a [`Radau5`] integration kept from one interval to the next, for
+/// integrating over many short intervals (the communication steps of a
+/// co-simulation) without starting afresh each time.
+///
+/// [`Radau5Integrator::advance`] integrates from `t0` to `t1` and carries over
+/// to the next call everything a single [`Solver::solve`] over the whole span
+/// would keep between two steps:
+///
+/// * the work arrays, allocated once for `n` states by
+///   [`Radau5Integrator::new`]: nothing is allocated by `advance` (except for
+///   the message of an error);
+/// * the step size to try next (the initial step is estimated only on the first
+///   call after creation or [`Radau5Integrator::reset`]), and the size of the
+///   last accepted step with its collocation polynomial, which gives the
+///   starting values of the first Newton iteration of the next call;
+/// * the Jacobian and the LU factors of the last step with the step size they
+///   were factored for. As in RADAU5 the Jacobian is re-evaluated after a step
+///   whose Newton contraction rate exceeded `θ = 0.001`, and whenever the
+///   simplified Newton iteration converges slowly or fails with a Jacobian that
+///   was not evaluated at the current step's start; otherwise the old one (and,
+///   for a step of the same size, the old factors) is used at the start of the
+///   next call too;
+/// * the Newton convergence factor and the memory of the predictive step-size
+///   controller (step size and error of the last accepted step);
+/// * a restart step for the first step of a call. Where the system changes at
+///   the start of each call (inputs held over a communication step jump to new
+///   values), the first step may need several Newton failures and step
+///   reductions, call after call, for instance while a chamber pressure sits at
+///   a valve's opening point. When the first step of a call had an
+///   unexpected rejection (Newton failure, singular matrix, NaN), the next call
+///   starts with the step size that then converged; while first steps converge,
+///   that limit grows by a factor of 4 per call until it no longer limits the
+///   carried step. (A first step rejected by the error test alone leaves it
+///   unchanged but for that growth.)
+///
+/// Each call evaluates `f(t0, y)` afresh (the system may have changed between
+/// calls, e.g. new inputs at a communication point) and recomputes the error
+/// weights. The last step is shortened to end exactly at `t1`; the step carried
+/// to the next call is the controller's proposal after it, except that a last
+/// step that was cut much shorter than planned does not shrink it. The steps
+/// never exceed [`SolverSettings::h_max`], which may be changed between calls
+/// with [`Radau5Integrator::set_settings`]; [`SolverSettings::max_steps`] limits
+/// the attempts of one call.
+///
+/// If `y` on entry is not the state the previous call ended with (the caller
+/// set a new state), the first Newton iteration starts from zero instead of the
+/// extrapolated polynomial. On an error `y` is left unchanged and the
+/// integrator is reset.
+///
+/// With `advance` over many short intervals the result matches a single
+/// [`Solver::solve`] over the same span to within the tolerance, not bit for
+/// bit: the step sequences differ because every interval ends on a step end.
+#[derive(Clone)]
+pub struct Radau5Integrator {
+    settings: SolverSettings,
+    tol: Tolerances,
+    w: Work,
+    /// Step size to try next; NaN: to be chosen by the next call.
+    h: f64,
+    /// Size of the last accepted step.
+    h_old: f64,
+    /// No step accepted yet (the first-step rules apply).
+    first: bool,
+    /// `d1..d3` hold the collocation polynomial of the step that ended in `w.y`.
+    dense_valid: bool,
+    /// The Jacobian must be evaluated before the next step.
+    need_jac: bool,
+    /// Step size of the current LU factors (NaN: none).
+    h_lu: f64,
+    /// Step and error of the last accepted step (predictive controller).
+    prev_accepted: Option<(f64, f64)>,
+    /// Largest first step of the next call (infinite: no limit).
+    h_restart: f64,
+}
+
+impl std::fmt::Debug for Radau5Integrator {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Radau5Integrator")
+            .field("settings", &self.settings)
+            .field("n", &self.w.n)
+            .field("h_next", &self.h)
+            .field("h_lu", &self.h_lu)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Radau5 {
+    /// A reusable integrator state for systems of `n` states with these
+    /// settings (see [`Radau5Integrator`]).
+    pub fn integrator(&self, n: usize) -> Result<Radau5Integrator, SolverError> {
+        Radau5Integrator::new(self.settings.clone(), n)
+    }
+}
+
+impl Radau5Integrator {
+    /// Validates `settings` (as [`Radau5::new`]) and allocates the work arrays
+    /// for `n` states.
+    pub fn new(settings: SolverSettings, n: usize) -> Result<Self, SolverError> {
+        check_settings(&settings)?;
+        Ok(Self::unchecked(settings, n))
+    }
+
+    fn unchecked(settings: SolverSettings, n: usize) -> Self {
+        let tol = Tolerances::new(&settings);
+        Self {
+            settings,
+            tol,
+            w: Work::new(n),
+            h: f64::NAN,
+            h_old: f64::NAN,
+            first: true,
+            dense_valid: false,
+            need_jac: true,
+            h_lu: f64::NAN,
+            prev_accepted: None,
+            h_restart: f64::INFINITY,
+        }
+    }
+
+    /// Number of states.
+    pub fn dim(&self) -> usize {
+        self.w.n
+    }
+
+    /// The settings in use.
+    pub fn settings(&self) -> &SolverSettings {
+        &self.settings
+    }
+
+    /// Replaces the settings (validated as by [`Radau5::new`]); the carried
+    /// state is kept, the next step limited to the new `h_max`. Allocates nothing.
+    pub fn set_settings(&mut self, settings: SolverSettings) -> Result<(), SolverError> {
+        check_settings(&settings)?;
+        self.tol = Tolerances::new(&settings);
+        self.settings = settings;
+        Ok(())
+    }
+
+    /// The step size the next call will try first (`None` after a reset: it
+    /// will be estimated).
+    pub fn next_step(&self) -> Option<f64> {
+        self.h.is_finite().then_some(self.h)
+    }
+
+    /// Forgets everything carried over: the next call starts like a fresh
+    /// [`Solver::solve`] (initial step estimate, new Jacobian, zero Newton
+    /// starting values).
+    pub fn reset(&mut self) {
+        self.h = f64::NAN;
+        self.h_old = f64::NAN;
+        self.first = true;
+        self.dense_valid = false;
+        self.need_jac = true;
+        self.h_lu = f64::NAN;
+        self.prev_accepted = None;
+        self.h_restart = f64::INFINITY;
+        self.w.faccon = 1.0;
+        self.w.theta = THET;
+    }
+
+    /// Integrates `sys` from `t0`, where the state is `y`, to `t1 >= t0`, and
+    /// writes the state at `t1` into `y`, carrying the solver's state over from
+    /// the previous call (see the type's documentation). Returns the work
+    /// counters of this call.
+    pub fn advance(
+        &mut self,
+        sys: &mut dyn OdeSystem,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+    ) -> Result<SolverStats, SolverError> {
+        let n = self.w.n;
+        if y.len() != n || sys.dim() != n {
+            return Err(SolverError::InvalidInput(format!(
+                "y has {} components and the system {}, the integrator was made for {n}",
+                y.len(),
+                sys.dim()
+            )));
+        }
+        if !(t0.is_finite() && t1.is_finite() && t1 >= t0) {
+            return Err(SolverError::InvalidInput(format!(
+                "the interval [{t0}, {t1}] must be finite with t1 >= t0"
+            )));
+        }
+        if let Some(i) = first_non_finite(y) {
+            return Err(SolverError::InvalidInput(format!(
+                "y[{i}] = {} is not finite",
+                y[i]
+            )));
+        }
+        let mut stats = SolverStats::default();
+        if t1 == t0 || n == 0 {
+            return Ok(stats);
+        }
+        if self.w.y.as_slice() != &y[..] {
+            // Not where the last call ended: the polynomial is of no use.
+            self.w.y.copy_from_slice(y);
+            self.dense_valid = false;
+        }
+        let r = self
+            .start(sys, t0, t1, &mut stats)
+            .and_then(|()| self.run(sys, t0, t1, true, &mut stats, &mut |_, _, _| {}));
+        match r {
+            Ok(()) => {
+                y.copy_from_slice(&self.w.y);
+                Ok(stats)
+            }
+            Err(e) => {
+                self.reset();
+                Err(e)
+            }
+        }
+    }
+
+    /// Sets up a call from `(t0, w.y)`: error weights, `f0` and, when none is
+    /// carried, the initial step size.
+    fn start(
+        &mut self,
+        sys: &mut dyn OdeSystem,
+        t0: f64,
+        t_end: f64,
+        stats: &mut SolverStats,
+    ) -> Result<(), SolverError> {
+        let s = &self.settings;
+        let w = &mut self.w;
+        w.set_scal(self.tol.atol, self.tol.rtol);
+        sys.rhs(t0, &w.y, &mut w.f0);
+        stats.rhs_evals += 1;
+        if let Some(component) = first_non_finite(&w.f0) {
+            return Err(SolverError::NonFinite { t: t0, component });
+        }
+        if self.h.is_finite() {
+            self.h = self.h.min(s.h_max).min(self.h_restart).max(s.h_min);
+        } else {
+            self.h = match s.h_init {
+                Some(h) => h.min(s.h_max),
+                None => initial_step(sys, w, t0, t_end - t0, s.h_max, stats),
+            }
+            .max(s.h_min);
+            self.h_old = self.h;
+        }
+        Ok(())
+    }
+
+    /// The step loop from `(t0, w.y)` (set up by [`Self::start`]) to `t_end`.
+    /// `on_accept(w, t_new, h)` is called after every accepted step, with the
+    /// new state in `w.y` and the dense coefficients of the step. With `carry`
+    /// the LU factors are reused for step sizes equal to within round-off and
+    /// the step to try next is computed after the last step too; the carried
+    /// state is written back to `self` (it is not on an error).
+    fn run(
+        &mut self,
+        sys: &mut dyn OdeSystem,
+        t0: f64,
+        t_end: f64,
+        carry: bool,
+        stats: &mut SolverStats,
+        on_accept: &mut dyn FnMut(&mut Work, f64, f64),
+    ) -> Result<(), SolverError> {
+        let s = self.settings.clone();
+        let Tolerances {
+            rtol,
+            atol,
+            fnewt,
+            cfac,
+        } = self.tol;
+        let lu_tol = if carry { LU_REUSE_REL } else { 0.0 };
+        let w = &mut self.w;
+
+        let mut t = t0;
+        let mut h = self.h;
+        // Size of the last accepted step (for the Newton starting values).
+        let mut h_old = self.h_old;
+        let mut first = self.first;
+        let mut dense_valid = self.dense_valid;
+        let mut reject = false;
+        // The Jacobian was evaluated at the current (t, y).
+        let mut jac_current = false;
+        let mut need_jac = self.need_jac;
+        // Step size of the current LU factors (NaN: none).
+        let mut h_lu = self.h_lu;
+        // Step and error of the previous accepted step (predictive controller).
+        let mut prev_accepted = self.prev_accepted;
+        let mut h_restart = self.h_restart;
+        // No step accepted yet in this call / an unexpected rejection before.
+        let mut first_in_call = true;
+        let mut trouble_first = false;
+        let mut attempts: u64 = 0;
+        loop {
+            if attempts >= s.max_steps {
+                return Err(SolverError::TooManySteps {
+                    t,
+                    max_steps: s.max_steps,
+                });
+            }
+            attempts += 1;
+
+            let remaining = t_end - t;
+            // A remaining span above `h_max` by the round-off of `t_end - t`
+            // only is one step, not one of `h_max` and one of a few ulps.
+            let last = remaining <= 1.01 * h
+                && remaining <= s.h_max + 4.0 * UROUND * t_end.abs().max(t.abs());
+            let (hs, t_new) = if last { (remaining, t_end) } else { (h, t + h) };
+            if t_new <= t || 0.1 * hs <= t.abs() * UROUND {
+                return Err(SolverError::StepSizeTooSmall {
+                    t,
+                    h: hs,
+                    h_min: s.h_min,
+                });
+            }
+
+            if need_jac {
+                w.jacobian(sys, t, stats)?;
+                need_jac = false;
+                jac_current = true;
+                h_lu = f64::NAN;
+            }
+
+            // A failed attempt: the step to retry with and, for a NaN/infinite
+            // value, the offending component.
+            let mut failure: Option<(f64, Option<usize>)> = None;
+            let mut iterations = 0;
+            // The factors fit `hs` (without `carry`: `h_lu == hs` exactly; never
+            // for `h_lu = NaN`).
+            let factors_fit = (hs - h_lu).abs() <= lu_tol * hs;
+            if !factors_fit {
+                stats.factorizations += 1;
+                if w.factor(hs) {
+                    h_lu = hs;
+                } else {
+                    h_lu = f64::NAN;
+                    failure = Some((0.5 * hs, None));
+                }
+            }
+            if failure.is_none() {
+                w.start_values(!dense_valid, hs / h_old);
+                match w.newton(sys, t, hs, t_new, fnewt, stats) {
+                    Newton::Converged { iterations: k } => iterations = k,
+                    Newton::Slow { factor } => failure = Some((factor * hs, None)),
+                    Newton::Failed => failure = Some((0.5 * hs, None)),
+                    Newton::NonFinite { component } => failure = Some((0.5 * hs, Some(component))),
+                }
+            }
+
+            let mut err = f64::NAN;
+            if failure.is_none() {
+                err = w.error_estimate(sys, t, hs, first || reject, stats);
+                if !err.is_finite() {
+                    err = f64::MAX;
+                }
+                if err < 1.0 {
+                    for i in 0..w.n {
+                        w.y_new[i] = w.y[i] + w.z3[i];
+                    }
+                    let mut bad = first_non_finite(&w.y_new);
+                    if bad.is_none() && !last {
+                        sys.rhs(t_new, &w.y_new, &mut w.f_new);
+                        stats.rhs_evals += 1;
+                        bad = first_non_finite(&w.f_new);
+                    }
+                    if bad.is_some() {
+                        failure = Some((0.5 * hs, bad));
+                    }
+                }
+            }
+
+            if let Some((h_retry, bad)) = failure {
+                // Unexpected rejection (Newton failure, singular matrix, NaN).
+                stats.rejected += 1;
+                trouble_first |= first_in_call;
+                reject = true;
+                if h_retry < s.h_min {
+                    return Err(match bad {
+                        Some(component) => SolverError::NonFinite { t, component },
+                        None => SolverError::NewtonFailed { t, h: hs },
+                    });
+                }
+                h = h_retry;
+                if !jac_current {
+                    need_jac = true;
+                }
+                continue;
+            }
+
+            let fac = SAFE.min(cfac / f64::from(iterations + 2 * NIT));
+            let mut quot = (err.powf(0.25) / fac).clamp(FACR, FACL);
+            let mut h_new = hs / quot;
+            if err < 1.0 {
+                // Accepted.
+                first = false;
+                stats.accepted += 1;
+                if carry && first_in_call {
+                    h_restart = if trouble_first {
+                        hs
+                    } else {
+                        h_restart * RESTART_GROWTH
+                    };
+                }
+                first_in_call = false;
+                if let Some((h_acc, err_acc)) = prev_accepted {
+                    let facgus =
+                        ((h_acc / hs) * (err * err / err_acc).powf(0.25) / SAFE).clamp(FACR, FACL);
+                    quot = quot.max(facgus);
+                    h_new = hs / quot;
+                }
+                prev_accepted = Some((hs, err.max(1e-2)));
+
+                // Commit the step, then report it.
+                std::mem::swap(&mut w.y, &mut w.y_new);
+                std::mem::swap(&mut w.f0, &mut w.f_new);
+                w.dense_coefficients();
+                dense_valid = true;
+                on_accept(w, t_new, hs);
+                t = t_new;
+                h_old = hs;
+                w.set_scal(atol, rtol);
+                jac_current = false;
+                if last && !carry {
+                    break;
+                }
+
+                // A last step cut short of the planned `h` says little about
+                // longer steps when its error allowed the largest growth.
+                let clipped = last && hs < h;
+                if clipped && err.powf(0.25) / fac < FACR {
+                    h_new = h_new.max(h);
+                }
+                h_new = h_new.min(s.h_max);
+                if reject {
+                    h_new = h_new.min(if clipped { h } else { hs });
+                }
+                reject = false;
+                let ratio = h_new / hs;
+                let keep_step = !clipped
+                    && w.theta <= THET
+                    && (QUOT1..=QUOT2).contains(&ratio)
+                    && (last || t_end - t > 1.01 * h_new);
+                h = if keep_step { hs } else { h_new.max(s.h_min) };
+                if w.theta > THET {
+                    need_jac = true;
+                }
+                if last {
+                    break;
+                }
+            } else {
+                // Rejected by the error test.
+                stats.rejected += 1;
+                reject = true;
+                h = if first { 0.1 * hs } else { h_new };
+                if h < s.h_min {
+                    return Err(SolverError::StepSizeTooSmall {
+                        t,
+                        h,
+                        h_min: s.h_min,
+                    });
+                }
+                if !jac_current {
+                    need_jac = true;
+                }
+            }
+        }
+        self.h = h;
+        self.h_old = h_old;
+        self.first = first;
+        self.dense_valid = dense_valid;
+        self.need_jac = need_jac;
+        self.h_lu = h_lu;
+        self.prev_accepted = prev_accepted;
+        self.h_restart = h_restart;
+        Ok(())
+    }
+}
+
 impl Solver for Radau5 {
     fn name(&self) -> &'static str {
         "radau5"
@@ -683,8 +1195,7 @@ impl Solver for Radau5 {
         observe: &mut dyn FnMut(usize, &[f64]),
     ) -> Result<SolverStats, SolverError> {
         check_solve_input(sys, y0, t_out)?;
-        let s = &self.settings;
-        check_settings(s)?;
+        check_settings(&self.settings)?;
         let mut stats = SolverStats::default();
         let Some((&t0, &t_end)) = t_out.first().zip(t_out.last()) else {
             return Ok(stats);
@@ -708,194 +1219,22 @@ impl Solver for Radau5 {
             return Ok(stats);
         }
 
-        // Internal tolerances and Newton tolerance (RADAU5).
-        let rtol = 0.1 * s.rtol.powf(TOL_EXPONENT);
-        let atol = rtol * (s.atol / s.rtol);
-        let fnewt = (10.0 * UROUND / rtol).max(0.03_f64.min(rtol.sqrt()));
-        let cfac = SAFE * f64::from(1 + 2 * NIT);
-
-        let mut w = Work::new(y0);
-        w.set_scal(atol, rtol);
-        sys.rhs(t0, &w.y, &mut w.f0);
-        stats.rhs_evals += 1;
-        if let Some(component) = first_non_finite(&w.f0) {
-            return Err(SolverError::NonFinite { t: t0, component });
-        }
-
-        let mut h = match s.h_init {
-            Some(h) => h.min(s.h_max),
-            None => initial_step(sys, &mut w, t0, t_end - t0, s.h_max, &mut stats),
-        }
-        .max(s.h_min);
-
-        let mut t = t0;
-        // Size of the last accepted step (for the Newton starting values).
-        let mut h_old = h;
-        let mut first = true;
-        let mut reject = false;
-        // The Jacobian was evaluated at the current (t, y).
-        let mut jac_current = false;
-        let mut need_jac = true;
-        // Step size of the current LU factors (NaN: none).
-        let mut h_lu = f64::NAN;
-        // Step and error of the previous accepted step (predictive controller).
-        let mut prev_accepted: Option<(f64, f64)> = None;
-        let mut attempts: u64 = 0;
-        loop {
-            if attempts >= s.max_steps {
-                return Err(SolverError::TooManySteps {
-                    t,
-                    max_steps: s.max_steps,
-                });
-            }
-            attempts += 1;
-
-            let remaining = t_end - t;
-            let last = remaining <= 1.01 * h && remaining <= s.h_max;
-            let (hs, t_new) = if last { (remaining, t_end) } else { (h, t + h) };
-            if t_new <= t || 0.1 * hs <= t.abs() * UROUND {
-                return Err(SolverError::StepSizeTooSmall {
-                    t,
-                    h: hs,
-                    h_min: s.h_min,
-                });
-            }
-
-            if need_jac {
-                w.jacobian(sys, t, &mut stats)?;
-                need_jac = false;
-                jac_current = true;
-                h_lu = f64::NAN;
-            }
-
-            // A failed attempt: the step to retry with and, for a NaN/infinite
-            // value, the offending component.
-            let mut failure: Option<(f64, Option<usize>)> = None;
-            let mut iterations = 0;
-            if h_lu != hs {
-                stats.factorizations += 1;
-                if w.factor(hs) {
-                    h_lu = hs;
+        let mut integ = Radau5Integrator::unchecked(self.settings.clone(), y0.len());
+        integ.w.y.copy_from_slice(y0);
+        integ.start(sys, t0, t_end, &mut stats)?;
+        integ.run(sys, t0, t_end, false, &mut stats, &mut |w, t_new, hs| {
+            // The output times the step covers.
+            while next < t_out.len() && t_out[next] <= t_new {
+                let to = t_out[next];
+                if to == t_new {
+                    observe(next, &w.y);
                 } else {
-                    h_lu = f64::NAN;
-                    failure = Some((0.5 * hs, None));
+                    w.dense((to - t_new) / hs);
+                    observe(next, &w.y_dense);
                 }
+                next += 1;
             }
-            if failure.is_none() {
-                w.start_values(first, hs / h_old);
-                match w.newton(sys, t, hs, t_new, fnewt, &mut stats) {
-                    Newton::Converged { iterations: k } => iterations = k,
-                    Newton::Slow { factor } => failure = Some((factor * hs, None)),
-                    Newton::Failed => failure = Some((0.5 * hs, None)),
-                    Newton::NonFinite { component } => failure = Some((0.5 * hs, Some(component))),
-                }
-            }
-
-            let mut err = f64::NAN;
-            if failure.is_none() {
-                err = w.error_estimate(sys, t, hs, first || reject, &mut stats);
-                if !err.is_finite() {
-                    err = f64::MAX;
-                }
-                if err < 1.0 {
-                    for i in 0..w.n {
-                        w.y_new[i] = w.y[i] + w.z3[i];
-                    }
-                    let mut bad = first_non_finite(&w.y_new);
-                    if bad.is_none() && !last {
-                        sys.rhs(t_new, &w.y_new, &mut w.f_new);
-                        stats.rhs_evals += 1;
-                        bad = first_non_finite(&w.f_new);
-                    }
-                    if bad.is_some() {
-                        failure = Some((0.5 * hs, bad));
-                    }
-                }
-            }
-
-            if let Some((h_retry, bad)) = failure {
-                // Unexpected rejection (Newton failure, singular matrix, NaN).
-                stats.rejected += 1;
-                reject = true;
-                if h_retry < s.h_min {
-                    return Err(match bad {
-                        Some(component) => SolverError::NonFinite { t, component },
-                        None => SolverError::NewtonFailed { t, h: hs },
-                    });
-                }
-                h = h_retry;
-                if !jac_current {
-                    need_jac = true;
-                }
-                continue;
-            }
-
-            let fac = SAFE.min(cfac / f64::from(iterations + 2 * NIT));
-            let mut quot = (err.powf(0.25) / fac).clamp(FACR, FACL);
-            let mut h_new = hs / quot;
-            if err < 1.0 {
-                // Accepted.
-                first = false;
-                stats.accepted += 1;
-                if let Some((h_acc, err_acc)) = prev_accepted {
-                    let facgus =
-                        ((h_acc / hs) * (err * err / err_acc).powf(0.25) / SAFE).clamp(FACR, FACL);
-                    quot = quot.max(facgus);
-                    h_new = hs / quot;
-                }
-                prev_accepted = Some((hs, err.max(1e-2)));
-
-                // Commit the step, then report the output times it covers.
-                std::mem::swap(&mut w.y, &mut w.y_new);
-                std::mem::swap(&mut w.f0, &mut w.f_new);
-                w.dense_coefficients();
-                while next < t_out.len() && t_out[next] <= t_new {
-                    let to = t_out[next];
-                    if to == t_new {
-                        observe(next, &w.y);
-                    } else {
-                        w.dense((to - t_new) / hs);
-                        observe(next, &w.y_dense);
-                    }
-                    next += 1;
-                }
-                t = t_new;
-                h_old = hs;
-                w.set_scal(atol, rtol);
-                jac_current = false;
-                if last {
-                    break;
-                }
-
-                h_new = h_new.min(s.h_max);
-                if reject {
-                    h_new = h_new.min(hs);
-                }
-                reject = false;
-                let ratio = h_new / hs;
-                let keep_step =
-                    w.theta <= THET && (QUOT1..=QUOT2).contains(&ratio) && t_end - t > 1.01 * h_new;
-                h = if keep_step { hs } else { h_new.max(s.h_min) };
-                if w.theta > THET {
-                    need_jac = true;
-                }
-            } else {
-                // Rejected by the error test.
-                stats.rejected += 1;
-                reject = true;
-                h = if first { 0.1 * hs } else { h_new };
-                if h < s.h_min {
-                    return Err(SolverError::StepSizeTooSmall {
-                        t,
-                        h,
-                        h_min: s.h_min,
-                    });
-                }
-                if !jac_current {
-                    need_jac = true;
-                }
-            }
-        }
+        })?;
         debug_assert_eq!(next, t_out.len());
         Ok(stats)
     }
@@ -985,7 +1324,7 @@ mod tests {
 
     #[test]
     fn dense_polynomial_interpolates_the_stages() {
-        let mut w = Work::new(&[0.5]);
+        let mut w = Work::new(1);
         // y1 = y0 + z3 with y0 = 0.5 (y holds y1 after acceptance).
         w.z1[0] = 0.1;
         w.z2[0] = -0.3;

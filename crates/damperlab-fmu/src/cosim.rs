@@ -577,10 +577,11 @@ mod tests {
         )
         .unwrap();
         let scale = out.force.iter().fold(0.0_f64, |a, f| a.max(f.abs()));
-        let mut worst = 0.0_f64;
-        for k in 0..=n {
-            worst = worst.max((fmu[k] - out.force[k * fine]).abs());
-        }
+        let worst = fmu
+            .iter()
+            .enumerate()
+            .map(|(k, f)| (f - out.force[k * fine]).abs())
+            .fold(0.0_f64, f64::max);
         assert!(worst < 0.02 * scale, "{worst} of {scale}");
     }
 }

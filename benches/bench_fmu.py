@@ -6,7 +6,8 @@ new inputs set before every step, for 20 000 steps of a 1.5 Hz sine of 40 mm str
 worst-case ``fmi2DoStep`` time (the ctypes call overhead, about 0.3 us, included) and
 the real-time factor ``step / mean time``, with the 99.9th percentile beside the worst
 case (on a desktop OS without real-time scheduling the worst case includes preemption
-by other processes, milliseconds on a loaded machine). Targets (issue 9): mean < 20 us for an
+by other processes, milliseconds on a loaded machine) and the worst case in the
+thread's CPU time, which leaves preemption out. Targets (issue 9): mean < 20 us for an
 algebraic model, worst case < 200 us for a physical one. The physical models here
 are the stateful ones the FMU library builds: the twin-tube Advanced Damper Model
 (the heaviest: 4 states, stiff, Radau5), a linear damper with gas, friction and
@@ -101,26 +102,36 @@ def time_do_step(fmu: Path, n: int = 20_000, h: float = 1e-3, warmup: int = 1_00
         lib.fmi2ExitInitializationMode(c)
         vrs, vals = vr_arr(2, 3), val_arr()
         w = 2 * math.pi * 1.5
-        step, clock = lib.fmi2DoStep, time.perf_counter_ns
-        times = []
+        step, clock, cpu = lib.fmi2DoStep, time.perf_counter_ns, time.thread_time_ns
+        times, cpu_times = [], []
         gc.disable()
         for k in range(warmup + n):
             t = k * h
             vals[0], vals[1] = 0.04 * math.sin(w * t), 0.04 * w * math.cos(w * t)
             lib.fmi2SetReal(c, vrs, 2, vals)
-            t0 = clock()
+            c0, t0 = cpu(), clock()
             status = step(c, t, h, 1)
-            t1 = clock()
+            t1, c1 = clock(), cpu()
             if status != 0:
                 raise RuntimeError(f"{fmu}: fmi2DoStep returned {status} at t = {t} s")
             times.append(t1 - t0)
+            cpu_times.append(c1 - c0)
         gc.enable()
         lib.fmi2Terminate(c)
         lib.fmi2FreeInstance(c)
     measured = sorted(times[warmup:])
     mean = sum(measured) / len(measured) * 1e-9
     p999 = measured[int(0.999 * (len(measured) - 1))] * 1e-9
-    return {"mean": mean, "p999": p999, "worst": measured[-1] * 1e-9, "rtf": h / mean}
+    # The thread's CPU time leaves out preemption by other processes (the wall
+    # time's worst case on a shared machine); it includes the clock calls.
+    cpu_worst = max(cpu_times[warmup:]) * 1e-9
+    return {
+        "mean": mean,
+        "p999": p999,
+        "worst": measured[-1] * 1e-9,
+        "cpu_worst": cpu_worst,
+        "rtf": h / mean,
+    }
 
 
 def run(machine: str) -> list[dict]:
@@ -142,6 +153,7 @@ def run(machine: str) -> list[dict]:
                 ("mean", r["mean"] * 1e6, "us"),
                 ("99.9th percentile", r["p999"] * 1e6, "us"),
                 ("worst case", r["worst"] * 1e6, "us"),
+                ("worst case, thread CPU time", r["cpu_worst"] * 1e6, "us"),
                 ("real-time factor", r["rtf"], "x"),
             ):
                 rows.append(

@@ -25,15 +25,15 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
-import textwrap
 from pathlib import Path
 
 import numpy as np
 import pytest
+from fmu_subprocess import library_or_skip, run_check
 
 from damperlab import _core
 from damperlab.control_channels import control_channels
-from damperlab.fmu import export_fmu, locate_library
+from damperlab.fmu import export_fmu
 from damperlab.protocols import standard_vda
 from damperlab.sheet import load_sheet
 
@@ -63,61 +63,10 @@ SHEETS = {
 TIGHT = {"monotube": ("radau5", 1e-9, 1e-12)}
 TIGHT_DEFAULT = ("dopri5", 1e-10, 1e-12)
 
-#: Opens an extracted FMU with FMPy's low-level classes (prepended to each check).
-PRELUDE = """
-import json, sys
-import numpy as np
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
-from fmpy.fmi3 import FMU3Slave
-
-def open_fmu(path, name="damper"):
-    md = read_model_description(path)
-    d = extract(path)
-    cls = FMU2Slave if md.fmiVersion == "2.0" else FMU3Slave
-    token = md.guid if md.fmiVersion == "2.0" else md.instantiationToken
-    fmu = cls(guid=token, unzipDirectory=d,
-              modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    return md, fmu, vr
-
-def start(md, fmu):
-    fmu.instantiate()
-    if md.fmiVersion == "2.0":
-        fmu.setupExperiment(startTime=0.0)
-        fmu.enterInitializationMode()
-    else:
-        fmu.enterInitializationMode(startTime=0.0)
-
-def set_real(md, fmu, vrs, values):
-    (fmu.setReal if md.fmiVersion == "2.0" else fmu.setFloat64)(vrs, values)
-
-def get_real(md, fmu, vrs):
-    return (fmu.getReal if md.fmiVersion == "2.0" else fmu.getFloat64)(vrs)
-"""
-
-
-def run_check(code: str, **args) -> dict:
-    """Runs PRELUDE + code in a fresh interpreter with ``ARGS`` (JSON on stdin), returns
-    the JSON of its last output line."""
-    src = PRELUDE + "\nARGS = json.loads(sys.stdin.read())\n" + textwrap.dedent(code)
-    r = subprocess.run(
-        [sys.executable, "-c", src],
-        input=json.dumps(args),
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
-    assert r.returncode == 0, f"check crashed (rc {r.returncode}):\n{r.stdout}\n{r.stderr}"
-    return json.loads(r.stdout.strip().splitlines()[-1])
-
 
 @pytest.fixture(scope="module", autouse=True)
 def library() -> Path:
-    try:
-        return locate_library()
-    except FileNotFoundError as e:
-        pytest.skip(str(e))
+    return library_or_skip()
 
 
 def example_sheets() -> list[Path]:

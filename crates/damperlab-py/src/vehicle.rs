@@ -304,8 +304,9 @@ pub fn road_coherence<'py>(
 // ------------------------------------------------------------------ vehicles
 
 /// A damper from Python: a number (linear coefficient, N*s/m), a `DamperModel`,
-/// or a dict `{"model": DamperModel, "ratio": 1.0, "control": u or (t, u)}`
-/// (or `{"c": coefficient}`).
+/// or a dict `{"model": DamperModel, "ratio": 1.0, "control": u or (t, u),
+/// "controls": {channel name: u or (t, u)}}` (`controls`: the model's further
+/// control channels, e.g. bypass valve commands; or `{"c": coefficient}`).
 fn damper_kind(obj: &Bound<'_, PyAny>, path: &str) -> PyResult<DamperKind> {
     if let Ok(c) = obj.extract::<f64>() {
         return Ok(DamperKind::Linear { c });
@@ -345,25 +346,65 @@ fn damper_kind(obj: &Bound<'_, PyAny>, path: &str) -> PyResult<DamperKind> {
     let control = match d.get_item("control")? {
         None => Control::Constant(0.0),
         Some(c) if c.is_none() => Control::Constant(0.0),
-        Some(c) => match c.extract::<f64>() {
-            Ok(u) => Control::Constant(u),
-            Err(_) => {
-                let (t, u): (Vec<f64>, Vec<f64>) = c.extract().map_err(|_| {
-                    param_err(
-                        &format!("{path}.control"),
-                        c.to_string(),
-                        "must be a number (A) or a pair (t, u) of arrays",
-                    )
-                })?;
-                Control::Signal { t, u }
-            }
-        },
+        Some(c) => control_of(&c, &format!("{path}.control"))?,
     };
+    let channels = model.control_channels();
+    let mut extra_controls = Vec::new();
+    if let Some(given) = d.get_item("controls")? {
+        let given = given.cast::<PyDict>().map_err(|_| {
+            param_err(
+                &format!("{path}.controls"),
+                given.to_string(),
+                "must be a dict {channel name: u or (t, u)}",
+            )
+        })?;
+        for (key, _) in given.iter() {
+            let name: String = key.extract()?;
+            if !channels.iter().skip(1).any(|c| c.name == name) {
+                let known: Vec<&str> = channels.iter().skip(1).map(|c| c.name.as_str()).collect();
+                return Err(param_err(
+                    &format!("{path}.controls.{name}"),
+                    "",
+                    &format!(
+                        "is not a further control channel of the {} model (it has: {})",
+                        model.kind(),
+                        if known.is_empty() {
+                            "none".to_string()
+                        } else {
+                            known.join(", ")
+                        }
+                    ),
+                ));
+            }
+        }
+        for ch in channels.iter().skip(1) {
+            extra_controls.push(match given.get_item(&ch.name)? {
+                Some(c) => control_of(&c, &format!("{path}.controls.{}", ch.name))?,
+                None => Control::Constant(ch.default),
+            });
+        }
+    }
     Ok(DamperKind::Model {
         model,
         ratio,
         control,
+        extra_controls,
     })
+}
+
+/// A control signal from Python: a number or a pair `(t, u)` of arrays.
+fn control_of(c: &Bound<'_, PyAny>, path: &str) -> PyResult<Control> {
+    if let Ok(u) = c.extract::<f64>() {
+        return Ok(Control::Constant(u));
+    }
+    let (t, u): (Vec<f64>, Vec<f64>) = c.extract().map_err(|_| {
+        param_err(
+            path,
+            c.to_string(),
+            "must be a number or a pair (t, u) of arrays",
+        )
+    })?;
+    Ok(Control::Signal { t, u })
 }
 
 fn get_f64(d: &Bound<'_, PyDict>, key: &str, default: f64) -> PyResult<f64> {

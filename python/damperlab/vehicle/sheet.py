@@ -13,6 +13,7 @@
     # sheet = "../dampers/seed002/truck_front_random.toml"   (relative to this file)
     # ratio = 1.0                 # damper stroke per suspension deflection
     # current = 0.8               # control input of an adjustable model, A
+    # controls = { bypass_1 = 0.0 }   # the model's further control channels
 
 Models and their dampers: ``quarter_car`` (``m_s, m_u, k_s, k_t, c_t``; damper
 ``damper``) and ``truck_8dof`` (seed 002: ``m_c, m_b, i_p, i_r, m_t[4], k_c,
@@ -88,6 +89,11 @@ _DAMPER = {
     "sheet": Text(doc="damper build sheet", required=False),
     "ratio": Number(unit="", doc="motion ratio", required=False, gt=0.0),
     "current": Number(unit="A", doc="control input", required=False),
+    "controls": Table(
+        required=False,
+        free=True,
+        doc="the model's further control channels by name, e.g. bypass_1 = 1.0",
+    ),
 }
 
 _TOP = {
@@ -280,11 +286,19 @@ def _damper_spec(entry: Mapping[str, Any], folder: Path) -> Any:
     if "c" in entry:
         return float(entry["c"])
     model = load_sheet(folder / entry["sheet"]).build()
-    return {
+    spec = {
         "model": model,
         "ratio": float(entry.get("ratio", 1.0)),
         "control": float(entry.get("current", 0.0)),
     }
+    if "controls" in entry:
+        controls = {}
+        for k, v in entry["controls"].items():
+            if isinstance(v, bool) or not isinstance(v, int | float):
+                raise ValueError(f"controls.{k}: {v!r} must be a number")
+            controls[str(k)] = float(v)
+        spec["controls"] = controls
+    return spec
 
 
 def _replacement(value: Any) -> Any:

@@ -155,6 +155,9 @@ pub enum DamperKind {
         model: Arc<dyn DamperModel>,
         ratio: f64,
         control: Control,
+        /// The model's further control channels 1, 2, ... (e.g. bypass valve
+        /// commands); a channel beyond the list holds its default.
+        extra_controls: Vec<Control>,
     },
 }
 
@@ -165,6 +168,7 @@ impl DamperKind {
             model,
             ratio: 1.0,
             control: Control::Constant(0.0),
+            extra_controls: Vec::new(),
         }
     }
 
@@ -185,9 +189,11 @@ impl fmt::Debug for DamperKind {
                 model,
                 ratio,
                 control,
+                extra_controls,
             } => write!(
                 f,
-                "Model {{ kind: {:?}, n_states: {}, ratio: {ratio}, control: {control:?} }}",
+                "Model {{ kind: {:?}, n_states: {}, ratio: {ratio}, control: {control:?}, \
+                 extra_controls: {extra_controls:?} }}",
                 model.kind(),
                 model.n_states()
             ),
@@ -247,9 +253,31 @@ fn check_lever(path: &str, lever: &[f64], n: usize) -> Result<(), ParamError> {
 fn check_damper_kind(path: &str, kind: &DamperKind) -> Result<(), ParamError> {
     match kind {
         DamperKind::Linear { c } => non_negative(&format!("{path}.c"), *c, "N*s/m").map(|_| ()),
-        DamperKind::Model { ratio, control, .. } => {
+        DamperKind::Model {
+            model,
+            ratio,
+            control,
+            extra_controls,
+        } => {
             positive(&format!("{path}.ratio"), *ratio, "")?;
-            control.validate(&format!("{path}.control"))
+            control.validate(&format!("{path}.control"))?;
+            let channels = model.control_channels();
+            if extra_controls.len() + 1 > channels.len().max(1) {
+                return Err(ParamError::other(
+                    format!("{path}.controls"),
+                    format!("{} channels", extra_controls.len()),
+                    "",
+                    &format!(
+                        "the {} model has {} further control channels",
+                        model.kind(),
+                        channels.len().saturating_sub(1)
+                    ),
+                ));
+            }
+            for (k, c) in extra_controls.iter().enumerate() {
+                c.validate(&format!("{path}.controls.{}", channels[k + 1].name))?;
+            }
+            Ok(())
         }
     }
 }

@@ -260,10 +260,10 @@ struct PlantDamper<'v> {
     ratio: f64,
     control: Option<&'v super::network::Control>,
     delay: f64,
-    /// The model's control taps: `(delay, Some(default))` for a channel other
-    /// than 0 (which holds its default in a vehicle), `(delay, None)` for
-    /// channel 0 (the controller's signal).
-    taps: Vec<(f64, Option<f64>)>,
+    /// The model's control taps: `(delay, signal, default)`, the signal of the
+    /// tap's channel (channel 0: `control`) or `None` when the vehicle does not
+    /// give the channel (it then holds its default).
+    taps: Vec<(f64, Option<&'v super::network::Control>, f64)>,
     f0: f64,
     offset: usize,
     n_states: usize,
@@ -278,16 +278,15 @@ impl PlantDamper<'_> {
     /// The model input at time `t`, stroke `x`, velocity `v`.
     #[inline]
     fn input(&self, t: f64, x: f64, v: f64) -> ModelInput {
-        let at = |dt: f64| self.control.map_or(0.0, |c| c.at(t - dt));
         let mut taps = [0.0; MAX_CONTROL_TAPS];
-        for (slot, &(dt, default)) in taps.iter_mut().zip(&self.taps) {
-            *slot = default.unwrap_or_else(|| at(dt));
+        for (slot, &(dt, signal, default)) in taps.iter_mut().zip(&self.taps) {
+            *slot = signal.map_or(default, |c| c.at(t - dt));
         }
         ModelInput {
             t,
             x,
             v,
-            u: at(self.delay),
+            u: self.control.map_or(0.0, |c| c.at(t - self.delay)),
             taps,
         }
     }
@@ -346,6 +345,7 @@ impl<'v> Plant<'v> {
                         model,
                         ratio,
                         control,
+                        extra_controls,
                     } => {
                         let m: &dyn DamperModel = model.as_ref();
                         let ns = m.n_states();
@@ -356,9 +356,12 @@ impl<'v> Plant<'v> {
                             .iter()
                             .take(MAX_CONTROL_TAPS)
                             .map(|tap| {
-                                let default = (tap.channel != 0)
-                                    .then(|| channels.get(tap.channel).map_or(0.0, |c| c.default));
-                                (tap.delay.max(0.0), default)
+                                let default = channels.get(tap.channel).map_or(0.0, |c| c.default);
+                                let signal = match tap.channel {
+                                    0 => Some(control),
+                                    k => extra_controls.get(k - 1),
+                                };
+                                (tap.delay.max(0.0), signal, default)
                             })
                             .collect();
                         let mut pd = PlantDamper {

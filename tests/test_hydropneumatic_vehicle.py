@@ -31,6 +31,7 @@ def test_bypass_commands_set_the_damping_in_the_vehicle():
     t, soft = _ride({"bypass_1": 1.0, "bypass_2": 1.0})
     _, hard = _ride({"bypass_1": 0.0, "bypass_2": 0.0})
     last = t > 2.0
+
     # High damping (bypasses closed): the velocity term of F ≈ k x + c v + F0 (least
     # squares over the last two seconds) is larger; the gas spring is the same.
     def k_and_c(out):

@@ -11,7 +11,8 @@
 use crate::integrators::{
     DormandPrince, OdeSystem, Radau5, Rk4, Solver, SolverError, SolverSettings, SolverStats,
 };
-use crate::model::{ControlTap, DamperModel, ModelInput, MAX_CONTROL_TAPS};
+use crate::model::{checked_controls, ControlTap, DamperModel, ModelInput, MAX_CONTROL_TAPS};
+use crate::table::hermite_basis;
 use std::fmt;
 
 /// The sampled input of a simulation.
@@ -223,48 +224,19 @@ struct ControlPlan {
     taps: Vec<ControlTap>,
     /// Default of each tap's channel.
     tap_defaults: Vec<f64>,
+    /// Number of the model's control channels.
+    n_channels: usize,
 }
 
 impl ControlPlan {
     fn of(model: &dyn DamperModel) -> Result<Self, EngineError> {
-        let delay = model.control_delay();
-        if !(delay.is_finite() && delay >= 0.0) {
-            return Err(EngineError::Input(format!(
-                "control delay {delay} s must be finite and >= 0"
-            )));
-        }
-        let channels = model.control_channels();
-        let taps = model.control_taps();
-        if taps.len() > MAX_CONTROL_TAPS {
-            return Err(EngineError::Input(format!(
-                "the {} model reads {} control taps, at most {MAX_CONTROL_TAPS} are supported",
-                model.kind(),
-                taps.len()
-            )));
-        }
-        let mut tap_defaults = Vec::with_capacity(taps.len());
-        for (j, tap) in taps.iter().enumerate() {
-            let Some(ch) = channels.get(tap.channel) else {
-                return Err(EngineError::Input(format!(
-                    "control tap {j} reads channel {}, the {} model has {} channels",
-                    tap.channel,
-                    model.kind(),
-                    channels.len()
-                )));
-            };
-            if !(tap.delay.is_finite() && tap.delay >= 0.0) {
-                return Err(EngineError::Input(format!(
-                    "control tap {j} delay {} s must be finite and >= 0",
-                    tap.delay
-                )));
-            }
-            tap_defaults.push(ch.default);
-        }
+        let (channels, taps) = checked_controls(model).map_err(EngineError::Input)?;
         Ok(Self {
-            delay,
+            delay: model.control_delay(),
             default_u: channels.first().map_or(0.0, |c| c.default),
+            tap_defaults: taps.iter().map(|t| channels[t.channel].default).collect(),
             taps,
-            tap_defaults,
+            n_channels: channels.len(),
         })
     }
 }
@@ -355,12 +327,8 @@ impl<'r> Sampler<'r> {
             self.rec.v[k],
             self.rec.v[k + 1],
         );
-        let s2 = s * s;
-        let s3 = s2 * s;
-        let x = (2.0 * s3 - 3.0 * s2 + 1.0) * x0
-            + (s3 - 2.0 * s2 + s) * h * v0
-            + (-2.0 * s3 + 3.0 * s2) * x1
-            + (s3 - s2) * h * v1;
+        let [h00, h10, h01, h11] = hermite_basis(s);
+        let x = h00 * x0 + h10 * h * v0 + h01 * x1 + h11 * h * v1;
         let v = v0 + s * (v1 - v0);
         let u = if self.plan.delay == 0.0 {
             self.rec
@@ -431,6 +399,14 @@ pub fn simulate_range(
         )));
     }
     let plan = ControlPlan::of(model)?;
+    if rec.extra_controls.len() > plan.n_channels.saturating_sub(1) {
+        return Err(EngineError::Input(format!(
+            "the record gives {} further control channels, the {} model reads {}",
+            rec.extra_controls.len(),
+            model.kind(),
+            plan.n_channels.saturating_sub(1)
+        )));
+    }
     let n = stop - start;
     let n_out = model.outputs().len();
     let n_states = model.n_states();

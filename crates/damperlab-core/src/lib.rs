@@ -22,7 +22,9 @@ pub mod table;
 pub mod vehicle;
 
 pub use engine::{simulate, simulate_range, InputRecord, SimulationOutput, SolverChoice};
-pub use model::{ControlChannel, ControlTap, DamperModel, ModelInput, MAX_CONTROL_TAPS};
+pub use model::{
+    checked_controls, ControlChannel, ControlTap, DamperModel, ModelInput, MAX_CONTROL_TAPS,
+};
 pub use param::ParamError;
 
 /// Version of the core crate.

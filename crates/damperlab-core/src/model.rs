@@ -139,3 +139,42 @@ pub trait DamperModel: Send + Sync {
         SolverChoice::Auto
     }
 }
+
+/// The model's control channels and taps, checked once for a run: the control
+/// delay and every tap delay finite and `>= 0`, at most [`MAX_CONTROL_TAPS`]
+/// taps, each on one of the model's channels. Shared by the engine, the vehicle
+/// and the FMU.
+pub fn checked_controls(
+    model: &dyn DamperModel,
+) -> Result<(Vec<ControlChannel>, Vec<ControlTap>), String> {
+    let delay = model.control_delay();
+    if !(delay.is_finite() && delay >= 0.0) {
+        return Err(format!("control delay {delay} s must be finite and >= 0"));
+    }
+    let channels = model.control_channels();
+    let taps = model.control_taps();
+    if taps.len() > MAX_CONTROL_TAPS {
+        return Err(format!(
+            "the {} model reads {} control taps, at most {MAX_CONTROL_TAPS} are supported",
+            model.kind(),
+            taps.len()
+        ));
+    }
+    for (j, tap) in taps.iter().enumerate() {
+        if tap.channel >= channels.len() {
+            return Err(format!(
+                "control tap {j} reads channel {}, the {} model has {} channels",
+                tap.channel,
+                model.kind(),
+                channels.len()
+            ));
+        }
+        if !(tap.delay.is_finite() && tap.delay >= 0.0) {
+            return Err(format!(
+                "control tap {j} delay {} s must be finite and >= 0",
+                tap.delay
+            ));
+        }
+    }
+    Ok((channels, taps))
+}

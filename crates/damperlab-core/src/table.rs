@@ -156,20 +156,29 @@ impl Table1D {
         match self.interpolation {
             Interpolation::Linear => y0 + s * (y1 - y0),
             Interpolation::MonotoneCubic => {
-                let s2 = s * s;
-                let s3 = s2 * s;
-                let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
-                let h10 = s3 - 2.0 * s2 + s;
-                let h01 = -2.0 * s3 + 3.0 * s2;
-                let h11 = s3 - s2;
+                let [h00, h10, h01, h11] = hermite_basis(s);
                 h00 * y0 + h10 * h * self.d[k] + h01 * y1 + h11 * h * self.d[k + 1]
             }
         }
     }
 }
 
+/// The cubic Hermite basis `[h00, h10, h01, h11]` at `s ∈ [0, 1]`: on an
+/// interval of width `h`, `y = h00 y0 + h10 h y0' + h01 y1 + h11 h y1'`.
+#[inline]
+pub(crate) fn hermite_basis(s: f64) -> [f64; 4] {
+    let s2 = s * s;
+    let s3 = s2 * s;
+    [
+        2.0 * s3 - 3.0 * s2 + 1.0,
+        s3 - 2.0 * s2 + s,
+        -2.0 * s3 + 3.0 * s2,
+        s3 - s2,
+    ]
+}
+
 /// PCHIP derivatives (Fritsch & Butland 1984, as in SciPy's `PchipInterpolator`).
-fn pchip_derivatives(x: &[f64], y: &[f64]) -> Vec<f64> {
+pub(crate) fn pchip_derivatives(x: &[f64], y: &[f64]) -> Vec<f64> {
     let n = x.len();
     let h: Vec<f64> = (0..n - 1).map(|k| x[k + 1] - x[k]).collect();
     let delta: Vec<f64> = (0..n - 1).map(|k| (y[k + 1] - y[k]) / h[k]).collect();

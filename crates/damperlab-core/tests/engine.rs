@@ -22,13 +22,7 @@ fn linear_force_is_c_times_v() {
     let m = LinearDamper::new(LinearParams::new(2500.0, 1000.0).unwrap());
     let out = simulate(
         &m,
-        &InputRecord {
-            t: &t,
-            x: &x,
-            v: &v,
-            u: None,
-            extra_controls: &[],
-        },
+        &InputRecord::new(&t, &x, &v, None),
         &SolverChoice::Auto,
         None,
     )
@@ -54,13 +48,7 @@ fn maxwell_steady_state_matches_complex_stiffness() {
     };
     let out = simulate(
         &m,
-        &InputRecord {
-            t: &t,
-            x: &x,
-            v: &v,
-            u: None,
-            extra_controls: &[],
-        },
+        &InputRecord::new(&t, &x, &v, None),
         &SolverChoice::DormandPrince(settings),
         None,
     )
@@ -88,13 +76,7 @@ fn range_runs_continue_each_other() {
     let m = LinearDamper::new(LinearParams::new(1500.0, 1500.0).unwrap())
         .with_series_stiffness(3e5)
         .unwrap();
-    let rec = InputRecord {
-        t: &t,
-        x: &x,
-        v: &v,
-        u: None,
-        extra_controls: &[],
-    };
+    let rec = InputRecord::new(&t, &x, &v, None);
     let s = SolverChoice::Rk4 { h: 1e-4 };
     let whole = simulate(&m, &rec, &s, None).unwrap();
     let a = simulate_range(&m, &rec, 0, 301, &s, None).unwrap();
@@ -120,13 +102,7 @@ fn lookup_and_quadrant_through_the_engine() {
     let x = [0.0; 4];
     let out = simulate(
         &m,
-        &InputRecord {
-            t: &t,
-            x: &x,
-            v: &v,
-            u: None,
-            extra_controls: &[],
-        },
+        &InputRecord::new(&t, &x, &v, None),
         &SolverChoice::Auto,
         None,
     )
@@ -148,13 +124,7 @@ fn lookup_and_quadrant_through_the_engine() {
     let q = QuadrantDamper::new(QuadrantParams::new([g; 4]).unwrap());
     let out = simulate(
         &q,
-        &InputRecord {
-            t: &t,
-            x: &x,
-            v: &v,
-            u: None,
-            extra_controls: &[],
-        },
+        &InputRecord::new(&t, &x, &v, None),
         &SolverChoice::Auto,
         None,
     )
@@ -184,13 +154,7 @@ fn control_dead_time_shifts_the_command() {
     };
     let out = simulate(
         &m,
-        &InputRecord {
-            t: &t,
-            x: &x,
-            v: &v,
-            u: Some(&u),
-            extra_controls: &[],
-        },
+        &InputRecord::new(&t, &x, &v, Some(&u)),
         &SolverChoice::DormandPrince(settings),
         None,
     )
@@ -213,13 +177,7 @@ fn bad_records_are_refused() {
     let z = [0.0; 3];
     let e = simulate(
         &m,
-        &InputRecord {
-            t: &t,
-            x: &z,
-            v: &z,
-            u: None,
-            extra_controls: &[],
-        },
+        &InputRecord::new(&t, &z, &z, None),
         &SolverChoice::Auto,
         None,
     )
@@ -230,13 +188,7 @@ fn bad_records_are_refused() {
     );
     let e = simulate(
         &m,
-        &InputRecord {
-            t: &t[..2],
-            x: &z,
-            v: &z,
-            u: None,
-            extra_controls: &[],
-        },
+        &InputRecord::new(&t[..2], &z, &z, None),
         &SolverChoice::Auto,
         None,
     )
@@ -244,13 +196,7 @@ fn bad_records_are_refused() {
     assert!(e.to_string().contains("differ in length"));
     let e = simulate_range(
         &m,
-        &InputRecord {
-            t: &t[..1],
-            x: &z[..1],
-            v: &z[..1],
-            u: None,
-            extra_controls: &[],
-        },
+        &InputRecord::new(&t[..1], &z[..1], &z[..1], None),
         0,
         5,
         &SolverChoice::Auto,
@@ -261,13 +207,7 @@ fn bad_records_are_refused() {
     // An empty record is not an error: it gives an empty result.
     let out = simulate(
         &m,
-        &InputRecord {
-            t: &[],
-            x: &[],
-            v: &[],
-            u: None,
-            extra_controls: &[],
-        },
+        &InputRecord::new(&[], &[], &[], None),
         &SolverChoice::Auto,
         None,
     )
@@ -379,6 +319,18 @@ fn control_taps_read_each_channel_at_its_dead_time() {
         assert!(out.outputs[2].iter().all(|&v| v == 20.0));
         assert!(out.outputs[3].iter().all(|&v| v == 10.0));
     }
+    // More channels than the model reads are refused.
+    let extra: [&[f64]; 3] = [&u2, &u2, &u2];
+    let rec = InputRecord {
+        extra_controls: &extra[..],
+        ..InputRecord::new(&t, &z, &z, Some(&u0))
+    };
+    let m = TapProbe {
+        taps: taps.clone(),
+        stateful: false,
+    };
+    let e = simulate(&m, &rec, &SolverChoice::Auto, None).unwrap_err();
+    assert!(e.to_string().contains("3 further control channels"), "{e}");
     // A tap on a channel the model does not have is refused.
     let m = TapProbe {
         taps: vec![ControlTap {

@@ -127,13 +127,7 @@ fn a_sine_run_keeps_the_oil_and_dissipates_the_loop_area() {
     let v: Vec<f64> = t.iter().map(|&t| a * w * (w * t).cos()).collect();
     let out = simulate(
         &m,
-        &InputRecord {
-            t: &t,
-            x: &x,
-            v: &v,
-            u: None,
-            extra_controls: &[],
-        },
+        &InputRecord::new(&t, &x, &v, None),
         &SolverChoice::Auto,
         None,
     )

@@ -8,52 +8,9 @@ use damperlab_core::integrators::*;
 mod counting_allocator;
 use counting_allocator::allocations;
 
-/// An [`OdeSystem`] from a closure (no Jacobian: finite differences are used).
-struct FnSys<F: FnMut(f64, &[f64], &mut [f64])> {
-    dim: usize,
-    f: F,
-}
-
-impl<F: FnMut(f64, &[f64], &mut [f64])> OdeSystem for FnSys<F> {
-    fn dim(&self) -> usize {
-        self.dim
-    }
-    fn rhs(&mut self, t: f64, y: &[f64], dydt: &mut [f64]) {
-        (self.f)(t, y, dydt)
-    }
-}
-
-fn sys<F: FnMut(f64, &[f64], &mut [f64])>(dim: usize, f: F) -> FnSys<F> {
-    FnSys { dim, f }
-}
-
-/// Runs `solver` and collects the observed states, checking that every output
-/// index is reported once, in order.
-fn run(
-    solver: &mut dyn Solver,
-    system: &mut dyn OdeSystem,
-    y0: &[f64],
-    t_out: &[f64],
-) -> Result<(Vec<Vec<f64>>, SolverStats), SolverError> {
-    let mut out: Vec<Vec<f64>> = Vec::with_capacity(t_out.len());
-    let stats = solver.solve(system, y0, t_out, &mut |i, y| {
-        assert_eq!(i, out.len(), "output index out of order");
-        assert_eq!(y.len(), y0.len());
-        out.push(y.to_vec());
-    })?;
-    assert_eq!(out.len(), t_out.len(), "not every output time was reported");
-    Ok((out, stats))
-}
-
-/// Least-squares slope of `ys` against `xs`.
-fn slope(xs: &[f64], ys: &[f64]) -> f64 {
-    let n = xs.len() as f64;
-    let mx = xs.iter().sum::<f64>() / n;
-    let my = ys.iter().sum::<f64>() / n;
-    let sxy: f64 = xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum();
-    let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
-    sxy / sxx
-}
+#[path = "common/ode.rs"]
+mod ode;
+use ode::{run, slope, sys};
 
 fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
     (0..n)

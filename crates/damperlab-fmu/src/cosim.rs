@@ -26,7 +26,7 @@
 use crate::control_history::ControlHistory;
 use crate::stepper::Stepper;
 use damperlab_core::integrators::OdeSystem;
-use damperlab_core::{ControlTap, DamperModel, ModelInput, MAX_CONTROL_TAPS};
+use damperlab_core::{checked_controls, ControlTap, DamperModel, ModelInput, MAX_CONTROL_TAPS};
 
 pub const VR_TIME: u32 = 0;
 pub const VR_FORCE: u32 = 1;
@@ -118,38 +118,17 @@ struct Controls {
 
 impl Controls {
     fn of(model: &dyn DamperModel) -> Result<(Self, usize), String> {
-        let delay = model.control_delay();
-        if !(delay.is_finite() && delay >= 0.0) {
-            return Err(format!("control delay {delay} s must be finite and >= 0"));
-        }
-        let n_channels = model.control_channels().len();
+        let (channels, taps) = checked_controls(model)?;
+        let n_channels = channels.len();
         if n_channels > MAX_CHANNELS {
             return Err(format!(
                 "the model has {n_channels} control channels, at most {MAX_CHANNELS} are supported"
             ));
         }
-        let taps = model.control_taps();
-        if taps.len() > MAX_CONTROL_TAPS {
-            return Err(format!(
-                "the model reads {} control taps, at most {MAX_CONTROL_TAPS} are supported",
-                taps.len()
-            ));
-        }
+        let delay = model.control_delay();
         let mut max_delay = [0.0; MAX_CHANNELS];
         max_delay[0] = delay;
-        for (j, tap) in taps.iter().enumerate() {
-            if tap.channel >= n_channels {
-                return Err(format!(
-                    "control tap {j} reads channel {}, the model has {n_channels}",
-                    tap.channel
-                ));
-            }
-            if !(tap.delay.is_finite() && tap.delay >= 0.0) {
-                return Err(format!(
-                    "control tap {j} delay {} s must be finite and >= 0",
-                    tap.delay
-                ));
-            }
+        for tap in &taps {
             max_delay[tap.channel] = max_delay[tap.channel].max(tap.delay);
         }
         let history = max_delay

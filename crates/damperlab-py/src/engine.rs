@@ -124,15 +124,6 @@ pub fn simulate<'py>(
         None => None,
     };
     let controls = controls.unwrap_or_default();
-    let n_channels = model.inner.control_channels().len();
-    if controls.len() + 1 > n_channels.max(1) {
-        return Err(SimulationError::new_err(format!(
-            "controls: {} further control channels given, the {} model reads {}",
-            controls.len(),
-            model.inner.kind(),
-            n_channels.saturating_sub(1)
-        )));
-    }
     let extra: Vec<&[f64]> = controls
         .iter()
         .map(|a| a.as_slice())

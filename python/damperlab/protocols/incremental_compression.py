@@ -42,7 +42,7 @@ import numpy as np
 
 from damperlab.protocols.protocol import Protocol
 from damperlab.protocols.rig import RigLimits
-from damperlab.protocols.segment import Hold, Ramp, Segment, control_commands, valve_command
+from damperlab.protocols.segment import Hold, Ramp, Segment, control_commands, valve_commands
 from damperlab.protocols.unit import AnalysisResult, Option, ProtocolUnit, Segmentation
 from damperlab.protocols.vda import ProtocolError
 from damperlab.record import Phase, TestRecord
@@ -79,13 +79,7 @@ def incremental_compression_protocol(
             damping, 0 or "closed": high), or None for the model's default.
     """
     problems = []
-    commands: dict[str, float] = {}
-    for name, value in (("bypass_1", bypass_1), ("bypass_2", bypass_2)):
-        if value is not None:
-            try:
-                commands[name] = valve_command(f"protocol.{name}", value)
-            except ValueError as e:
-                problems.append(str(e))
+    commands = valve_commands(problems, bypass_1=bypass_1, bypass_2=bypass_2)
     for name, value, unit in (
         ("step", step, "m"),
         ("speed", speed, "m/s"),

@@ -60,6 +60,20 @@ def valve_command(name: str, value: float | str) -> float:
     return v
 
 
+def valve_commands(problems: list[str], **values: float | str | None) -> dict[str, float]:
+    """The valve commands of ``values`` (channel name: command, None for not given)
+    by :func:`valve_command`, named ``protocol.<channel>``; a bad one is appended to
+    ``problems`` and left out."""
+    commands: dict[str, float] = {}
+    for name, value in values.items():
+        if value is not None:
+            try:
+                commands[name] = valve_command(f"protocol.{name}", value)
+            except ValueError as e:
+                problems.append(str(e))
+    return commands
+
+
 def commanded_channels(commands: ControlCommands, tau: np.ndarray) -> dict[str, np.ndarray]:
     """The channels of ``commands`` at ``tau``: each entry's value from its time on,
     nan (not commanded) before the channel's first entry."""

@@ -46,7 +46,7 @@ import numpy as np
 
 from damperlab.protocols.protocol import Protocol
 from damperlab.protocols.rig import RigLimits
-from damperlab.protocols.segment import ControlCommands, Segment, valve_command
+from damperlab.protocols.segment import ControlCommands, Segment, valve_commands
 from damperlab.protocols.sine_segmenter import (
     TRIANGLE_SHAPE,
     channel_mean,
@@ -248,13 +248,7 @@ def triangle_protocol(
     """
     ev = cycles if evaluate is None else evaluate
     problems = []
-    commands: dict[str, float] = {}
-    for name, value in (("bypass_1", bypass_1), ("bypass_2", bypass_2)):
-        if value is not None:
-            try:
-                commands[name] = valve_command(f"protocol.{name}", value)
-            except ValueError as e:
-                problems.append(str(e))
+    commands = valve_commands(problems, bypass_1=bypass_1, bypass_2=bypass_2)
     if bypass_switch is not None:
         if not commands:
             problems.append(

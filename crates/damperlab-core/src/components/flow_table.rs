@@ -32,6 +32,8 @@
 //! short). Beyond the tabulated range the caller evaluates the exact
 //! characteristic.
 
+use crate::table::hermite_basis;
+
 /// The tabulated characteristic.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FlowTable {
@@ -161,15 +163,12 @@ impl FlowTable {
 #[inline]
 fn hermite(a: (f64, f64, f64), b: (f64, f64, f64), s: f64) -> (f64, f64) {
     let h = b.0 - a.0;
+    let [h00, h10, h01, h11] = hermite_basis(s);
+    let y = h00 * a.1 + h10 * h * a.2 + h01 * b.1 + h11 * h * b.2;
+    // d/dx of the basis: (6s² − 6s)/h, 3s² − 4s + 1, (−6s² + 6s)/h, 3s² − 2s.
     let s2 = s * s;
-    let s3 = s2 * s;
-    let y = (2.0 * s3 - 3.0 * s2 + 1.0) * a.1
-        + (s3 - 2.0 * s2 + s) * h * a.2
-        + (-2.0 * s3 + 3.0 * s2) * b.1
-        + (s3 - s2) * h * b.2;
-    let dy = (6.0 * s2 - 6.0 * s) / h * a.1
+    let dy = (6.0 * s2 - 6.0 * s) / h * (a.1 - b.1)
         + (3.0 * s2 - 4.0 * s + 1.0) * a.2
-        + (-6.0 * s2 + 6.0 * s) / h * b.1
         + (3.0 * s2 - 2.0 * s) * b.2;
     (y, dy)
 }

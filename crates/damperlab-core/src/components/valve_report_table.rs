@@ -5,14 +5,15 @@
 //! On the nodes of the network's [`super::flow_table::FlowTable`] (dense where
 //! the characteristic bends, about 2 % apart in turbulent flow) the exact
 //! reports are stored; between nodes each quantity is interpolated by the
-//! shape-preserving piecewise cubic Hermite of Fritsch and Carlson (PCHIP,
-//! slopes the weighted harmonic mean of the neighbouring secants, zero at a
+//! shape-preserving piecewise cubic Hermite (PCHIP) of [`crate::table`]
+//! (slopes the weighted harmonic mean of the neighbouring secants, zero at a
 //! local extremum or a flat stretch), so a closed valve reports exactly zero
 //! lift and no quantity overshoots its node values. The error is third order
 //! in the node spacing. Beyond the tabulated range the caller reports exactly.
 
 use super::oil::FluidProperties;
 use super::valve_network::{PartReport, ValveNetwork};
+use crate::table::{hermite_basis, pchip_derivatives};
 
 /// The tabulated part reports of one network.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,28 +38,13 @@ impl ValveReportTable {
             values.extend(buf.iter().map(|r| [r.flow, r.pressure_drop, r.lift]));
         }
         let mut slopes = vec![[0.0; 3]; values.len()];
-        let n = nodes.len();
+        let mut column = vec![0.0; nodes.len()];
         for p in 0..n_parts {
             for c in 0..3 {
-                let y = |k: usize| values[k * n_parts + p][c];
-                let secant = |k: usize| (y(k + 1) - y(k)) / (nodes[k + 1] - nodes[k]);
-                for k in 0..n {
-                    let d = if n < 2 {
-                        0.0
-                    } else if k == 0 {
-                        secant(0)
-                    } else if k == n - 1 {
-                        secant(n - 2)
-                    } else {
-                        let (h0, h1) = (nodes[k] - nodes[k - 1], nodes[k + 1] - nodes[k]);
-                        let (d0, d1) = (secant(k - 1), secant(k));
-                        if d0 * d1 <= 0.0 {
-                            0.0
-                        } else {
-                            let (w1, w2) = (2.0 * h1 + h0, h1 + 2.0 * h0);
-                            (w1 + w2) / (w1 / d0 + w2 / d1)
-                        }
-                    };
+                for (k, y) in column.iter_mut().enumerate() {
+                    *y = values[k * n_parts + p][c];
+                }
+                for (k, d) in pchip_derivatives(nodes, &column).into_iter().enumerate() {
                     slopes[k * n_parts + p][c] = d;
                 }
             }
@@ -81,15 +67,7 @@ impl ValveReportTable {
         }
         let k = (self.dp.partition_point(|&x| x <= dp).max(1) - 1).min(n - 2);
         let h = self.dp[k + 1] - self.dp[k];
-        let s = (dp - self.dp[k]) / h;
-        let s2 = s * s;
-        let s3 = s2 * s;
-        let (h00, h10, h01, h11) = (
-            2.0 * s3 - 3.0 * s2 + 1.0,
-            s3 - 2.0 * s2 + s,
-            -2.0 * s3 + 3.0 * s2,
-            s3 - s2,
-        );
+        let [h00, h10, h01, h11] = hermite_basis((dp - self.dp[k]) / h);
         let (a, b) = (k * self.n_parts, (k + 1) * self.n_parts);
         for (p, r) in reports.iter_mut().take(self.n_parts).enumerate() {
             let v = |c: usize| {

@@ -520,13 +520,7 @@ mod tests {
             .iter()
             .map(|&ti| if ti < 0.05 { 0.0 } else { 1.0 })
             .collect();
-        let rec = InputRecord {
-            t: &t,
-            x: &x,
-            v: &v,
-            u: Some(&u),
-            extra_controls: &[],
-        };
+        let rec = InputRecord::new(&t, &x, &v, Some(&u));
         let out = simulate(&m, &rec, &SolverChoice::Rk4 { h: 1e-5 }, None).unwrap();
         let (f0, f1) = (out.force[0], out.force[n - 1]);
         let f5 = f0 + 0.05 * (f1 - f0);

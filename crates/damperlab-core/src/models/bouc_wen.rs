@@ -226,13 +226,7 @@ mod tests {
         let v: Vec<f64> = t.iter().map(|&s| 0.01 * w * (w * s).cos()).collect();
         let peak = |i: f64| {
             let u = vec![i; n];
-            let rec = InputRecord {
-                t: &t,
-                x: &x,
-                v: &v,
-                u: Some(&u),
-                extra_controls: &[],
-            };
+            let rec = InputRecord::new(&t, &x, &v, Some(&u));
             let out = simulate(&m, &rec, &SolverChoice::Auto, None).unwrap();
             out.force[n / 2..]
                 .iter()

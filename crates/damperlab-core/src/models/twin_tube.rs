@@ -1302,13 +1302,7 @@ mod tests {
         let direct = run(&m, stroke, 0.25, 5e-4, 1e-8);
         let out = simulate(
             &m,
-            &InputRecord {
-                t: &direct.t,
-                x: &direct.x,
-                v: &direct.v,
-                u: None,
-                extra_controls: &[],
-            },
+            &InputRecord::new(&direct.t, &direct.x, &direct.v, None),
             &SolverChoice::Auto,
             None,
         )

@@ -26,7 +26,7 @@
 //! [`Vehicle::damping_matrix`], [`Vehicle::road_stiffness`] and
 //! [`Vehicle::road_damping`] (row-major).
 
-use crate::model::DamperModel;
+use crate::model::{checked_controls, DamperModel};
 use crate::param::{finite, non_negative, positive, ParamError};
 use std::fmt;
 use std::sync::Arc;
@@ -261,7 +261,8 @@ fn check_damper_kind(path: &str, kind: &DamperKind) -> Result<(), ParamError> {
         } => {
             positive(&format!("{path}.ratio"), *ratio, "")?;
             control.validate(&format!("{path}.control"))?;
-            let channels = model.control_channels();
+            let (channels, _) = checked_controls(model.as_ref())
+                .map_err(|e| ParamError::other(format!("{path}.model"), model.kind(), "", &e))?;
             if extra_controls.len() + 1 > channels.len().max(1) {
                 return Err(ParamError::other(
                     format!("{path}.controls"),

@@ -354,7 +354,6 @@ impl<'v> Plant<'v> {
                         let taps = m
                             .control_taps()
                             .iter()
-                            .take(MAX_CONTROL_TAPS)
                             .map(|tap| {
                                 let default = channels.get(tap.channel).map_or(0.0, |c| c.default);
                                 let signal = match tap.channel {

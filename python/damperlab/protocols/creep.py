@@ -30,7 +30,13 @@ from damperlab.protocols.ramp_segmenter import adjacent_holds, detect_ramps_and_
 from damperlab.protocols.rig import RigLimits
 from damperlab.protocols.segment import Hold, Ramp
 from damperlab.protocols.travel import protocol_parameter, require_within_rig_stroke
-from damperlab.protocols.unit import AnalysisResult, Option, ProtocolUnit, Segmentation
+from damperlab.protocols.unit import (
+    AnalysisResult,
+    Option,
+    ProtocolUnit,
+    Segmentation,
+    number_list,
+)
 from damperlab.protocols.vda import ProtocolError
 from damperlab.record import Phase, TestRecord
 
@@ -68,8 +74,7 @@ class CreepUnit(ProtocolUnit):
     ) -> Protocol:
         o = self.resolve_options(options)
         lo, hi = float(o["range_min_m"]), float(o["range_max_m"])
-        raw = o["levels"]
-        levels = (float(raw),) if isinstance(raw, int | float) else tuple(float(p) for p in raw)
+        levels = number_list(o["levels"])
         v, hold, ta = float(o["speed_m_s"]), float(o["hold_s"]), float(o["accel_s"])
         start, fs = float(o["start_m"]), float(o["sample_rate_Hz"])
         problems = []

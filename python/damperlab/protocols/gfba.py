@@ -38,7 +38,13 @@ from damperlab.protocols.ramp_segmenter import (
 from damperlab.protocols.rig import RigLimits
 from damperlab.protocols.segment import Hold, Ramp
 from damperlab.protocols.travel import protocol_parameter, require_within_rig_stroke
-from damperlab.protocols.unit import AnalysisResult, Option, ProtocolUnit, Segmentation
+from damperlab.protocols.unit import (
+    AnalysisResult,
+    Option,
+    ProtocolUnit,
+    Segmentation,
+    number_list,
+)
 from damperlab.protocols.vda import ProtocolError
 from damperlab.record import Phase, TestRecord
 
@@ -47,12 +53,6 @@ GFBA_SPEEDS: tuple[float, ...] = (0.0007, 0.001, 0.002, 0.005)
 
 #: A detected ramp is a test ramp when it covers this fraction of the longest ramp.
 _FULL_RAMP_FRACTION = 0.75
-
-
-def _speeds(value: Any) -> tuple[float, ...]:
-    if isinstance(value, int | float):
-        return (float(value),)
-    return tuple(float(s) for s in value)
 
 
 class GfbaUnit(ProtocolUnit):
@@ -86,7 +86,7 @@ class GfbaUnit(ProtocolUnit):
     ) -> Protocol:
         o = self.resolve_options(options)
         lo, hi = float(o["range_min_m"]), float(o["range_max_m"])
-        speeds = _speeds(o["speeds_m_s"])
+        speeds = number_list(o["speeds_m_s"])
         hold, ta, fs = float(o["hold_s"]), float(o["accel_s"]), float(o["sample_rate_Hz"])
         start, v_app = float(o["start_m"]), float(o["approach_speed_m_s"])
         repeats = o["repeats"]
@@ -136,7 +136,7 @@ class GfbaUnit(ProtocolUnit):
         if start != hi:
             t_app = min(ta, abs(hi - start) / v_app)
             segments.append(Ramp(hi, start, v_app, accel_s=t_app, label="return"))
-        params = {k: (list(_speeds(v)) if k == "speeds_m_s" else v) for k, v in o.items()}
+        params = {k: (list(number_list(v)) if k == "speeds_m_s" else v) for k, v in o.items()}
         protocol = Protocol(self.name, tuple(segments), fs, parameters=params)
         protocol.check(rig)
         return protocol

@@ -52,6 +52,13 @@ class Option:
     doc: str = ""
 
 
+def number_list(value: Any) -> tuple[float, ...]:
+    """An option that is one number or a list of numbers, as a tuple of floats."""
+    if isinstance(value, int | float):
+        return (float(value),)
+    return tuple(float(v) for v in value)
+
+
 @dataclass
 class Segmentation:
     """Cycles and phases found in a record, with warnings on what looked wrong."""

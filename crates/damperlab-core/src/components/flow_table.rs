@@ -30,7 +30,8 @@
 //! its preload, a valve reaching its stop) is enclosed by ever shorter intervals
 //! until the error bound holds there too (or the interval is `1e-12` relative
 //! short). Beyond the tabulated range the caller evaluates the exact
-//! characteristic.
+//! characteristic, and everywhere when the tolerance would take more than
+//! 200 000 nodes (the table is then not complete and covers nothing).
 
 use crate::table::hermite_basis;
 
@@ -40,6 +41,10 @@ pub struct FlowTable {
     dp: Vec<f64>,
     q: Vec<f64>,
     dq: Vec<f64>,
+    /// Whether the table met its tolerance everywhere (false when it would need
+    /// more than [`MAX_NODES`] nodes: then [`FlowTable::eval`] covers nothing and
+    /// the caller evaluates the exact characteristic).
+    complete: bool,
 }
 
 /// Largest number of nodes (a guard; real networks need a few thousand).
@@ -86,12 +91,14 @@ impl FlowTable {
         let mut pending: Vec<(f64, f64, f64)> = start.iter().rev().map(|&x| node(x)).collect();
         let mut left = pending.pop().expect("the start grid is never empty");
         out.push(left);
+        let mut complete = true;
         while let Some(right) = pending.pop() {
-            if out.len() + pending.len() >= MAX_NODES
-                || Self::interval_ok(&f, left, right, rtol, atol)
-            {
+            if Self::interval_ok(&f, left, right, rtol, atol) {
                 out.push(right);
                 left = right;
+            } else if out.len() + pending.len() >= MAX_NODES {
+                complete = false;
+                break;
             } else {
                 pending.push(right);
                 pending.push(node(0.5 * (left.0 + right.0)));
@@ -101,6 +108,7 @@ impl FlowTable {
             dp: out.iter().map(|n| n.0).collect(),
             q: out.iter().map(|n| n.1).collect(),
             dq: out.iter().map(|n| n.2).collect(),
+            complete,
         }
     }
 
@@ -144,11 +152,17 @@ impl FlowTable {
         (self.dp[0], self.dp[self.dp.len() - 1])
     }
 
-    /// `(Q, dQ/dΔp)` at `dp`, or `None` outside the tabulated range.
+    /// Whether the table meets its tolerance over its whole range.
+    pub fn is_complete(&self) -> bool {
+        self.complete
+    }
+
+    /// `(Q, dQ/dΔp)` at `dp`, or `None` outside the tabulated range (everywhere
+    /// when the table is not complete).
     #[inline]
     pub fn eval(&self, dp: f64) -> Option<(f64, f64)> {
         let n = self.dp.len();
-        if !(dp >= self.dp[0] && dp <= self.dp[n - 1]) {
+        if !self.complete || !(dp >= self.dp[0] && dp <= self.dp[n - 1]) {
             return None;
         }
         let k = (self.dp.partition_point(|&x| x <= dp).max(1) - 1).min(n - 2);
@@ -201,6 +215,7 @@ mod tests {
     fn matches_the_exact_characteristic_to_its_tolerance() {
         let t = FlowTable::new(valve, 1e8, 1e-9, 1e-15, &[3e5]);
         assert!(t.len() < 20_000, "{} nodes", t.len());
+        assert!(t.is_complete());
         let mut worst = 0.0_f64;
         for i in 0..20_001 {
             // Log-spaced in both directions, plus the kink's neighbourhood.
@@ -229,6 +244,15 @@ mod tests {
             // And close to the exact slope away from the kink.
             assert!((d - valve(dp).1).abs() <= 1e-4 * d.abs(), "{dp}");
         }
+    }
+
+    #[test]
+    fn a_table_that_cannot_meet_its_tolerance_covers_nothing() {
+        // Oscillating far faster than any affordable node spacing resolves.
+        let wild = |dp: f64| ((1e4 * dp).sin(), 1e4 * (1e4 * dp).cos());
+        let t = FlowTable::new(wild, 1e6, 1e-9, 0.0, &[]);
+        assert!(!t.is_complete());
+        assert!(t.eval(0.0).is_none() && t.eval(2e3).is_none());
     }
 
     #[test]

@@ -28,9 +28,10 @@ pub struct ValveReportTable {
 
 impl ValveReportTable {
     /// Tabulates `net`'s part reports at the pressure drops `nodes` (Pa,
-    /// strictly increasing, at least two).
+    /// strictly increasing); with fewer than two nodes the table covers nothing.
     pub fn new(net: &ValveNetwork, fluid: &FluidProperties, nodes: &[f64]) -> Self {
         let n_parts = net.n_parts();
+        let nodes = if nodes.len() < 2 { &[][..] } else { nodes };
         let mut buf = vec![PartReport::default(); n_parts];
         let mut values = Vec::with_capacity(nodes.len() * n_parts);
         for &dp in nodes {
@@ -39,7 +40,7 @@ impl ValveReportTable {
         }
         let mut slopes = vec![[0.0; 3]; values.len()];
         let mut column = vec![0.0; nodes.len()];
-        for p in 0..n_parts {
+        for p in (0..n_parts).filter(|_| !nodes.is_empty()) {
             for c in 0..3 {
                 for (k, y) in column.iter_mut().enumerate() {
                     *y = values[k * n_parts + p][c];

@@ -286,8 +286,16 @@ impl TwinTube {
         let fluid = p.oil.properties(t_oil);
         let piston_table = valve_table(&p.piston_valve, &fluid);
         let base_table = valve_table(&p.base_valve, &fluid);
-        let piston_reports = ValveReportTable::new(&p.piston_valve, &fluid, piston_table.nodes());
-        let base_reports = ValveReportTable::new(&p.base_valve, &fluid, base_table.nodes());
+        // An incomplete flow table is not used, nor are reports on its nodes.
+        fn usable(t: &FlowTable) -> &[f64] {
+            if t.is_complete() {
+                t.nodes()
+            } else {
+                &[]
+            }
+        }
+        let piston_reports = ValveReportTable::new(&p.piston_valve, &fluid, usable(&piston_table));
+        let base_reports = ValveReportTable::new(&p.base_valve, &fluid, usable(&base_table));
         let phi_vap = law.log_density_ratio(p_vap).0;
         Ok(Self {
             a_pt,

@@ -4,14 +4,26 @@ The exported FMU's library is called directly through ctypes (no FMPy wrapper), 
 new inputs set before every step, for 20 000 steps of a 1.5 Hz sine of 40 mm stroke
 (peak 0.38 m/s) after 1 000 warm-up steps. Reported per model: the mean and the
 worst-case ``fmi2DoStep`` time (the ctypes call overhead, about 0.3 us, included) and
-the real-time factor ``step / mean time``, with the 99.9th percentile beside the worst
-case (on a desktop OS without real-time scheduling the worst case includes preemption
-by other processes, milliseconds on a loaded machine) and the worst case in the
-thread's CPU time, which leaves preemption out. Targets (issue 9): mean < 20 us for an
-algebraic model, worst case < 200 us for a physical one. The physical models here
-are the stateful ones the FMU library builds: the twin-tube Advanced Damper Model
-(the heaviest: 4 states, stiff, Radau5), a linear damper with gas, friction and
-series stiffness, and the semi-active linear damper with dead time and lag.
+the real-time factor ``step / mean time``.
+
+The worst case is measured the way worst-case execution times are measured on an
+operating system without real-time scheduling: the whole run is repeated three
+times with a fresh instance (the FMU is deterministic: every repetition does the
+same work step for step), each step's time is the least of its three repetitions,
+and the worst case is the largest of those. Preemption, interrupts and a virtual
+machine's stolen time hit a step in one repetition, not in all three, so this
+leaves them out and keeps the step that is slow because of its own work (here:
+a twin-tube step whose Newton iteration fails at a valve's opening and retries
+with smaller sub-steps). Beside it the raw worst case of one run (wall and thread
+CPU time) and its 99.9th percentile are reported: on a shared machine they include
+the noise, as the lookup model shows (a 2 us step whose raw worst case is
+hundreds of us). Targets (issue 9): mean < 20 us for an algebraic model, worst
+case < 200 us for a physical one. The physical models here are the stateful ones
+the FMU library builds: the twin-tube Advanced Damper Model (4 states, stiff,
+Radau5 at rtol 1e-6: the heaviest per step), the seed-004 monotube (4 states,
+Radau5), the seed-003 hydropneumatic strut (8 states, Dormand-Prince), a linear
+damper with gas, friction and series stiffness, and the semi-active linear damper
+with dead time and lag.
 """
 
 from __future__ import annotations
@@ -65,8 +77,12 @@ class _Callbacks(ctypes.Structure):
     ]
 
 
-def time_do_step(fmu: Path, n: int = 20_000, h: float = 1e-3, warmup: int = 1_000) -> dict:
-    """Mean and worst ``fmi2DoStep`` wall time, s, over ``n`` steps of size ``h``."""
+def time_do_step(
+    fmu: Path, n: int = 20_000, h: float = 1e-3, warmup: int = 1_000, runs: int = 3
+) -> dict:
+    """``fmi2DoStep`` times over ``n`` steps of size ``h``, s: mean, worst case
+    (per-step least of ``runs`` repetitions), raw worst case and 99.9th percentile
+    of the first repetition."""
     with tempfile.TemporaryDirectory() as d:
         with zipfile.ZipFile(fmu) as z:
             z.extractall(d)
@@ -85,51 +101,51 @@ def time_do_step(fmu: Path, n: int = 20_000, h: float = 1e-3, warmup: int = 1_00
         lib.fmi2SetReal.argtypes = [ctypes.c_void_p, vr_arr, ctypes.c_size_t, val_arr]
         lib.fmi2DoStep.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int]
         sheet = (Path(d) / "resources" / "damper.toml").read_bytes()
+        token = instantiation_token(sheet).encode()
+        uri = (Path(d) / "resources").as_uri().encode()
         callbacks = _Callbacks()
-        c = lib.fmi2Instantiate(
-            b"bench",
-            1,
-            instantiation_token(sheet).encode(),
-            (Path(d) / "resources").as_uri().encode(),
-            ctypes.addressof(callbacks),
-            0,
-            0,
-        )
-        if not c:
-            raise RuntimeError(f"{fmu}: fmi2Instantiate failed")
-        lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0)
-        lib.fmi2EnterInitializationMode(c)
-        lib.fmi2ExitInitializationMode(c)
-        vrs, vals = vr_arr(2, 3), val_arr()
         w = 2 * math.pi * 1.5
+        inputs = [
+            (0.04 * math.sin(w * k * h), 0.04 * w * math.cos(w * k * h)) for k in range(warmup + n)
+        ]
         step, clock, cpu = lib.fmi2DoStep, time.perf_counter_ns, time.thread_time_ns
-        times, cpu_times = [], []
-        gc.disable()
-        for k in range(warmup + n):
-            t = k * h
-            vals[0], vals[1] = 0.04 * math.sin(w * t), 0.04 * w * math.cos(w * t)
-            lib.fmi2SetReal(c, vrs, 2, vals)
-            c0, t0 = cpu(), clock()
-            status = step(c, t, h, 1)
-            t1, c1 = clock(), cpu()
-            if status != 0:
-                raise RuntimeError(f"{fmu}: fmi2DoStep returned {status} at t = {t} s")
-            times.append(t1 - t0)
-            cpu_times.append(c1 - c0)
-        gc.enable()
-        lib.fmi2Terminate(c)
-        lib.fmi2FreeInstance(c)
-    measured = sorted(times[warmup:])
-    mean = sum(measured) / len(measured) * 1e-9
-    p999 = measured[int(0.999 * (len(measured) - 1))] * 1e-9
-    # The thread's CPU time leaves out preemption by other processes (the wall
-    # time's worst case on a shared machine); it includes the clock calls.
-    cpu_worst = max(cpu_times[warmup:]) * 1e-9
+        repetitions = []
+        for _ in range(runs):
+            c = lib.fmi2Instantiate(b"bench", 1, token, uri, ctypes.addressof(callbacks), 0, 0)
+            if not c:
+                raise RuntimeError(f"{fmu}: fmi2Instantiate failed")
+            lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0)
+            lib.fmi2EnterInitializationMode(c)
+            lib.fmi2ExitInitializationMode(c)
+            vrs, vals = vr_arr(2, 3), val_arr()
+            times, cpu_times = [], []
+            gc.disable()
+            for k, (x, v) in enumerate(inputs):
+                vals[0], vals[1] = x, v
+                lib.fmi2SetReal(c, vrs, 2, vals)
+                c0, t0 = cpu(), clock()
+                status = step(c, k * h, h, 1)
+                t1, c1 = clock(), cpu()
+                if status != 0:
+                    raise RuntimeError(f"{fmu}: fmi2DoStep returned {status} at t = {k * h} s")
+                times.append(t1 - t0)
+                cpu_times.append(c1 - c0)
+            gc.enable()
+            lib.fmi2Terminate(c)
+            lib.fmi2FreeInstance(c)
+            repetitions.append((times[warmup:], cpu_times[warmup:]))
+    first, first_cpu = repetitions[0]
+    least = [min(r[0][k] for r in repetitions) for k in range(n)]
+    measured = sorted(first)
+    mean = sum(first) / n * 1e-9
     return {
         "mean": mean,
-        "p999": p999,
-        "worst": measured[-1] * 1e-9,
-        "cpu_worst": cpu_worst,
+        "worst": max(least) * 1e-9,
+        "p999": measured[int(0.999 * (n - 1))] * 1e-9,
+        "raw_worst": measured[-1] * 1e-9,
+        # The thread's CPU time leaves out preemption by other processes (not
+        # interrupts or a virtual machine's stolen time); it includes the clock calls.
+        "raw_cpu_worst": max(first_cpu) * 1e-9,
         "rtf": h / mean,
     }
 
@@ -145,15 +161,21 @@ def run(machine: str) -> list[dict]:
             ("linear + gas + friction + series stiffness (1 state)", tmp / "series.toml"),
             ("semi-active linear, dead time + lag (1 state)", tmp / "semi_active.toml"),
             ("twin-tube physical (4 states, Radau5)", EXAMPLES / "twin_tube_compact_rear.toml"),
+            ("monotube physical, seed 004 (4 states, Radau5)", EXAMPLES / "seed004_damper1_closed.toml"),
+            (
+                "hydropneumatic physical, seed 003 (8 states, Dormand-Prince)",
+                EXAMPLES / "physical" / "hydropneumatic_seed003.toml",
+            ),
         ]
         for label, sheet in cases:
             fmu = export_fmu(sheet, tmp / f"{sheet.stem}.fmu", fmi_version=2, step=1e-3)
             r = time_do_step(fmu)
             for key, value, unit in (
                 ("mean", r["mean"] * 1e6, "us"),
-                ("99.9th percentile", r["p999"] * 1e6, "us"),
-                ("worst case", r["worst"] * 1e6, "us"),
-                ("worst case, thread CPU time", r["cpu_worst"] * 1e6, "us"),
+                ("worst case (per-step least of 3 runs)", r["worst"] * 1e6, "us"),
+                ("99.9th percentile of one run", r["p999"] * 1e6, "us"),
+                ("raw worst case of one run", r["raw_worst"] * 1e6, "us"),
+                ("raw worst case of one run, thread CPU time", r["raw_cpu_worst"] * 1e6, "us"),
                 ("real-time factor", r["rtf"], "x"),
             ):
                 rows.append(

@@ -17,6 +17,7 @@ pub mod engine;
 pub mod integrators;
 pub mod model;
 pub mod models;
+pub mod node_index;
 pub mod param;
 pub mod table;
 pub mod vehicle;

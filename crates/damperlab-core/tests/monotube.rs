@@ -152,3 +152,52 @@ fn a_sine_run_keeps_the_oil_and_dissipates_the_loop_area() {
         "{diss} vs {loop_area}"
     );
 }
+
+#[test]
+fn jacobian_matches_finite_differences() {
+    let m = Monotube::new(params(15.0)).unwrap();
+    let rest = m.equilibrium_state(0.01);
+    // Rebound and compression flow, the floating piston moving, near rest.
+    let cases = [
+        (0.01, 0.3, [rest[0] + 8e5, rest[1] - 1e5, rest[2], 0.02]),
+        (0.01, -0.5, [rest[0] - 2e5, rest[1] + 6e5, rest[2] + 1e-3, -0.05]),
+        (-0.02, 0.05, [rest[0] + 3e4, rest[1] + 1e3, rest[2] - 2e-3, 1e-3]),
+        (0.0, 0.0, rest),
+    ];
+    for (x, v, y) in cases {
+        let input = ModelInput {
+            t: 0.0,
+            x,
+            v,
+            u: 0.0,
+            taps: Default::default(),
+        };
+        let mut jac = [0.0; 16];
+        assert!(m.jacobian(&input, &y, &mut jac));
+        // Typical magnitudes of the states: entries compare as J_ij·ys_j, to
+        // 1e-3 of the row's largest (a wrong term is off by its whole size; the
+        // flow slope is a difference over 1e-6 of the drop, the reference one
+        // over 1 Pa, and the lift tables are piecewise linear).
+        let ys = [1e6, 1e6, 1e-2, 1e-1];
+        let row_max: Vec<f64> = (0..4)
+            .map(|i| (0..4).map(|j| (jac[i * 4 + j] * ys[j]).abs()).fold(0.0, f64::max))
+            .collect();
+        for j in 0..4 {
+            let h = 1e-6 * ys[j];
+            let (mut yp, mut ym) = (y, y);
+            yp[j] += h;
+            ym[j] -= h;
+            let (mut fp, mut fm) = ([0.0; 4], [0.0; 4]);
+            m.derivatives(&input, &yp, &mut fp);
+            m.derivatives(&input, &ym, &mut fm);
+            for i in 0..4 {
+                let fd = (fp[i] - fm[i]) / (2.0 * h);
+                let an = jac[i * 4 + j];
+                assert!(
+                    ((an - fd) * ys[j]).abs() <= 1e-3 * row_max[i].max(1e-12),
+                    "x = {x}, v = {v}, d f{i} / d y{j}: analytic {an:e}, differences {fd:e}"
+                );
+            }
+        }
+    }
+}

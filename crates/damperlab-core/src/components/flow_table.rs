@@ -33,6 +33,7 @@
 //! characteristic, and everywhere when the tolerance would take more than
 //! 200 000 nodes (the table is then not complete and covers nothing).
 
+use crate::node_index::NodeIndex;
 use crate::table::hermite_basis;
 
 /// The tabulated characteristic.
@@ -41,6 +42,8 @@ pub struct FlowTable {
     dp: Vec<f64>,
     q: Vec<f64>,
     dq: Vec<f64>,
+    /// Bucket index of the nodes.
+    index: NodeIndex,
     /// Whether the table met its tolerance everywhere (false when it would need
     /// more than [`MAX_NODES`] nodes: then [`FlowTable::eval`] covers nothing and
     /// the caller evaluates the exact characteristic).
@@ -104,8 +107,10 @@ impl FlowTable {
                 pending.push(node(0.5 * (left.0 + right.0)));
             }
         }
+        let dp: Vec<f64> = out.iter().map(|n| n.0).collect();
         Self {
-            dp: out.iter().map(|n| n.0).collect(),
+            index: NodeIndex::new(&dp),
+            dp,
             q: out.iter().map(|n| n.1).collect(),
             dq: out.iter().map(|n| n.2).collect(),
             complete,
@@ -162,10 +167,10 @@ impl FlowTable {
     #[inline]
     pub fn eval(&self, dp: f64) -> Option<(f64, f64)> {
         let n = self.dp.len();
-        if !(self.complete && dp >= self.dp[0] && dp <= self.dp[n - 1]) {
+        if !(self.complete && n >= 2 && dp >= self.dp[0] && dp <= self.dp[n - 1]) {
             return None;
         }
-        let k = (self.dp.partition_point(|&x| x <= dp).max(1) - 1).min(n - 2);
+        let k = self.index.interval(&self.dp, dp);
         let a = (self.dp[k], self.q[k], self.dq[k]);
         let b = (self.dp[k + 1], self.q[k + 1], self.dq[k + 1]);
         Some(hermite(a, b, (dp - a.0) / (b.0 - a.0)))

@@ -113,7 +113,9 @@ impl PolytropicCharge {
     /// Absolute pressure at volume `v`, Pa.
     #[inline]
     pub fn pressure(&self, v: f64) -> f64 {
-        self.p0 * (self.v0 / self.clamp_volume(v)).powf(self.n)
+        let r = self.v0 / self.clamp_volume(v);
+        // `powf(r, 1)` is `r` exactly: the isothermal charge without the pow.
+        self.p0 * if self.n == 1.0 { r } else { r.powf(self.n) }
     }
 
     /// `dp/dV` at volume `v`, Pa/m³ (0 below the volume floor).

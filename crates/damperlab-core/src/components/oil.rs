@@ -53,6 +53,7 @@
 //! These are representative values, not a datasheet: replace them with the
 //! supplier's numbers for correlation work.
 
+use crate::node_index::NodeIndex;
 use crate::param::{non_negative, positive, ParamError};
 
 /// Molar gas constant, J/(mol·K).
@@ -527,6 +528,8 @@ enum LawKind {
         p: Vec<f64>,
         phi: Vec<f64>,
         slope: Vec<f64>,
+        /// Bucket index of `p`.
+        index: NodeIndex,
     },
 }
 
@@ -610,7 +613,13 @@ impl CompressionLaw {
                     *v -= shift;
                 }
                 let slope = p.iter().map(|&q| inv_beta(q)).collect();
-                LawKind::Table { p, phi, slope }
+                let index = NodeIndex::new(&p);
+                LawKind::Table {
+                    p,
+                    phi,
+                    slope,
+                    index,
+                }
             }
         };
         Ok(Self {
@@ -631,7 +640,12 @@ impl CompressionLaw {
     pub fn log_density_ratio(&self, p: f64) -> (f64, f64, f64) {
         match &self.kind {
             LawKind::Constant(b) => ((p - self.p0) / b, 1.0 / b, 0.0),
-            LawKind::Table { p: pp, phi, slope } => {
+            LawKind::Table {
+                p: pp,
+                phi,
+                slope,
+                index,
+            } => {
                 let n = pp.len();
                 if p <= pp[0] {
                     return (phi[0] + slope[0] * (p - pp[0]), slope[0], 0.0);
@@ -643,7 +657,7 @@ impl CompressionLaw {
                         0.0,
                     );
                 }
-                let k = pp.partition_point(|&q| q <= p) - 1;
+                let k = index.interval(pp, p);
                 let h = pp[k + 1] - pp[k];
                 let s = (p - pp[k]) / h;
                 let (y0, y1, d0, d1) = (phi[k], phi[k + 1], slope[k] * h, slope[k + 1] * h);

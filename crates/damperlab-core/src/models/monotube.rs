@@ -68,7 +68,8 @@
 //!
 //! States `[p1, p2, x2, ẋ2]`. The floating piston on the oil column is a
 //! stiff oscillator (`sqrt(E S3²/(V2 m2))` is 10⁴ rad/s): the default solver
-//! is the implicit Radau IIA, its Jacobian by finite differences.
+//! is the implicit Radau IIA, with the Jacobian of [`Monotube::jacobian`]
+//! (analytic but for the valve-flow slope, a central difference in `Δp`).
 
 use crate::components::annular_gap::AnnularGap;
 use crate::components::gas_charge::PolytropicCharge;
@@ -522,6 +523,64 @@ impl Monotube {
         }
     }
 
+    /// The Jacobian `∂(dy/dt)/∂y` (row-major, 4×4) at `input`, `y`:
+    /// analytic in every term but the slope of the total valve flow
+    /// `dQ/dΔp`, which is the central difference of the flows alone over
+    /// `Δp ± 1e-6·max(|Δp|, 100 Pa)` (two flow evaluations, against the four
+    /// right-hand sides of a finite-difference Jacobian; the lift tables are
+    /// piecewise linear, so an exact slope would jump at every table node
+    /// anyway). Returns `true`.
+    pub fn jacobian(&self, input: &ModelInput, y: &[f64], jac: &mut [f64]) -> bool {
+        let e = self.eval(input.x, input.v, y);
+        jac.iter_mut().for_each(|j| *j = 0.0);
+        let dp = e.p1 - e.p2;
+        let delta = 1e-6 * dp.abs().max(100.0);
+        let q = e.flows.total();
+        let dq = (self.flows(dp + delta, input.v).total() - self.flows(dp - delta, input.v).total())
+            / (2.0 * delta);
+        // Clamps at the vapour pressure: no slope of the clamped pressure.
+        let c1 = if y[0] > self.p_vap { 1.0 } else { 0.0 };
+        let c2 = if y[1] > self.p_vap { 1.0 } else { 0.0 };
+        let r1 = e.phi1.0.max(self.phi_vap).exp();
+        let r2 = e.phi2.0.max(self.phi_vap).exp();
+        let dr1 = if e.phi1.0 > self.phi_vap { r1 * e.phi1.1 } else { 0.0 };
+        let dr2 = if e.phi2.0 > self.phi_vap { r2 * e.phi2.1 } else { 0.0 };
+        let rbar = 0.5 * (r1 + r2);
+        // w = r̄ Q(p1 − p2).
+        let dw_d1 = 0.5 * dr1 * q + rbar * dq * c1;
+        let dw_d2 = 0.5 * dr2 * q - rbar * dq * c2;
+        // dp1/dt = N1/D1, N1 = −w e^{−Φ1} − dV1/dt, D1 = V1 Φ1'.
+        let (g1, g2) = ((-e.phi1.0).exp(), (-e.phi2.0).exp());
+        let (n1, d1) = (-e.w * g1 - e.dv1, e.v1 * e.phi1.1);
+        jac[0] = (-dw_d1 * g1 + e.w * g1 * e.phi1.1) / d1 - n1 * e.v1 * e.phi1.2 / (d1 * d1);
+        jac[1] = -dw_d2 * g1 / d1;
+        // dp2/dt = N2/D2, N2 = w e^{−Φ2} − dV2/dt, D2 = V2 Φ2'; V2 and dV2/dt
+        // move with x2 and ẋ2 unless V2 sits on its floor.
+        let (n2, d2) = (e.w * g2 - e.dv2, e.v2 * e.phi2.1);
+        let v2_free = self.a_pt * (self.p.compression_length + input.x) + self.s3 * y[2];
+        let moving = if v2_free > self.v2_min { 1.0 } else { 0.0 };
+        jac[4] = dw_d1 * g2 / d2;
+        jac[5] = (dw_d2 * g2 - e.w * g2 * e.phi2.1) / d2 - n2 * e.v2 * e.phi2.2 / (d2 * d2);
+        jac[6] = -moving * n2 * self.s3 * e.phi2.1 / (d2 * d2);
+        jac[7] = -moving * self.s3 / d2;
+        // dx2/dt = ẋ2.
+        jac[11] = 1.0;
+        // m2 dẋ2/dt = S3 (p2 − p3(x2)) − F_f2 tanh(ẋ2/v_s).
+        let m2 = self.p.floating_piston_mass;
+        let v3_free = self.gas.v0() - self.s3 * y[2];
+        let dp3_dx2 = if v3_free > 0.01 * self.gas.v0() {
+            -self.s3 * self.gas.dpressure_dvolume(v3_free)
+        } else {
+            0.0
+        };
+        let vs = self.p.friction_smoothing_velocity;
+        let th = (y[3] / vs).tanh();
+        jac[13] = self.s3 * c2 / m2;
+        jac[14] = -self.s3 * dp3_dx2 / m2;
+        jac[15] = -self.p.floating_piston_friction * (1.0 - th * th) / vs / m2;
+        true
+    }
+
     /// Oil content of state `y` at stroke `x`, m³.
     pub fn oil_content_of(&self, x: f64, y: &[f64]) -> f64 {
         let (v1, v2, _, _) = self.volumes(x, 0.0, y[2], y[3]);
@@ -612,6 +671,10 @@ impl DamperModel for Monotube {
         let ff2 =
             self.p.floating_piston_friction * (y[3] / self.p.friction_smoothing_velocity).tanh();
         dydt[3] = (self.s3 * (e.p2 - e.p3) - ff2) / self.p.floating_piston_mass;
+    }
+
+    fn jacobian(&self, input: &ModelInput, y: &[f64], jac: &mut [f64]) -> bool {
+        Monotube::jacobian(self, input, y, jac)
     }
 
     fn force(&self, input: &ModelInput, y: &[f64], out: &mut [f64]) -> f64 {

@@ -23,7 +23,10 @@ the FMU library builds: the twin-tube Advanced Damper Model (4 states, stiff,
 Radau5 at rtol 1e-6: the heaviest per step), the seed-004 monotube (4 states,
 Radau5), the seed-003 hydropneumatic strut (8 states, Dormand-Prince), a linear
 damper with gas, friction and series stiffness, and the semi-active linear damper
-with dead time and lag.
+with dead time and lag. The seed-004 monotube runs a second time with the inputs'
+derivatives set: its floating piston is a lightly damped oscillator of a few kHz
+on the oil column, which the held inputs' jump at every communication point
+excites and the error control then resolves.
 """
 
 from __future__ import annotations
@@ -78,11 +81,18 @@ class _Callbacks(ctypes.Structure):
 
 
 def time_do_step(
-    fmu: Path, n: int = 20_000, h: float = 1e-3, warmup: int = 1_000, runs: int = 3
+    fmu: Path,
+    n: int = 20_000,
+    h: float = 1e-3,
+    warmup: int = 1_000,
+    runs: int = 3,
+    derivatives: bool = False,
 ) -> dict:
     """``fmi2DoStep`` times over ``n`` steps of size ``h``, s: mean, worst case
     (per-step least of ``runs`` repetitions), raw worst case and 99.9th percentile
-    of the first repetition."""
+    of the first repetition. With ``derivatives`` the inputs' first derivatives
+    are set too (``fmi2SetRealInputDerivatives``), so the FMU follows the sine
+    within each step instead of holding the inputs."""
     with tempfile.TemporaryDirectory() as d:
         with zipfile.ZipFile(fmu) as z:
             z.extractall(d)
@@ -100,13 +110,21 @@ def time_do_step(
         val_arr = ctypes.c_double * 2
         lib.fmi2SetReal.argtypes = [ctypes.c_void_p, vr_arr, ctypes.c_size_t, val_arr]
         lib.fmi2DoStep.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int]
+        order_arr = ctypes.c_int * 2
+        lib.fmi2SetRealInputDerivatives.argtypes = [ctypes.c_void_p, vr_arr, ctypes.c_size_t]
+        lib.fmi2SetRealInputDerivatives.argtypes += [order_arr, val_arr]
         sheet = (Path(d) / "resources" / "damper.toml").read_bytes()
         token = instantiation_token(sheet).encode()
         uri = (Path(d) / "resources").as_uri().encode()
         callbacks = _Callbacks()
         w = 2 * math.pi * 1.5
         inputs = [
-            (0.04 * math.sin(w * k * h), 0.04 * w * math.cos(w * k * h)) for k in range(warmup + n)
+            (
+                0.04 * math.sin(w * k * h),
+                0.04 * w * math.cos(w * k * h),
+                -0.04 * w * w * math.sin(w * k * h),
+            )
+            for k in range(warmup + n)
         ]
         step, clock, cpu = lib.fmi2DoStep, time.perf_counter_ns, time.thread_time_ns
         repetitions = []
@@ -117,12 +135,15 @@ def time_do_step(
             lib.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0)
             lib.fmi2EnterInitializationMode(c)
             lib.fmi2ExitInitializationMode(c)
-            vrs, vals = vr_arr(2, 3), val_arr()
+            vrs, vals, orders, rates = vr_arr(2, 3), val_arr(), order_arr(1, 1), val_arr()
             times, cpu_times = [], []
             gc.disable()
-            for k, (x, v) in enumerate(inputs):
+            for k, (x, v, a) in enumerate(inputs):
                 vals[0], vals[1] = x, v
                 lib.fmi2SetReal(c, vrs, 2, vals)
+                if derivatives:
+                    rates[0], rates[1] = v, a
+                    lib.fmi2SetRealInputDerivatives(c, vrs, 2, orders, rates)
                 c0, t0 = cpu(), clock()
                 status = step(c, k * h, h, 1)
                 t1, c1 = clock(), cpu()
@@ -161,15 +182,24 @@ def run(machine: str) -> list[dict]:
             ("linear + gas + friction + series stiffness (1 state)", tmp / "series.toml"),
             ("semi-active linear, dead time + lag (1 state)", tmp / "semi_active.toml"),
             ("twin-tube physical (4 states, Radau5)", EXAMPLES / "twin_tube_compact_rear.toml"),
-            ("monotube physical, seed 004 (4 states, Radau5)", EXAMPLES / "seed004_damper1_closed.toml"),
+            (
+                "monotube physical, seed 004 (4 states, Radau5)",
+                EXAMPLES / "seed004_damper1_closed.toml",
+            ),
             (
                 "hydropneumatic physical, seed 003 (8 states, Dormand-Prince)",
                 EXAMPLES / "physical" / "hydropneumatic_seed003.toml",
             ),
         ]
+        cases.append(
+            (
+                "monotube physical, seed 004, with input derivatives",
+                EXAMPLES / "seed004_damper1_closed.toml",
+            )
+        )
         for label, sheet in cases:
             fmu = export_fmu(sheet, tmp / f"{sheet.stem}.fmu", fmi_version=2, step=1e-3)
-            r = time_do_step(fmu)
+            r = time_do_step(fmu, derivatives="input derivatives" in label)
             for key, value, unit in (
                 ("mean", r["mean"] * 1e6, "us"),
                 ("worst case (per-step least of 3 runs)", r["worst"] * 1e6, "us"),

@@ -208,8 +208,8 @@ def test_simulate_fmu_matches_damperlab_on_the_same_held_input(tmp_path, kind, v
     ref = held_reference(model, kind, t, x, v, cmd)
     force = np.array(got["force"])
     scale = np.max(np.abs(ref["force"]))
-    # The FMU integrates with the model's solver at rtol 1e-6 (Radau5 1e-5 for the
-    # monotube): within 1e-4 of the peak force, sample for sample.
+    # The FMU integrates with the model's solver at rtol 1e-6 (Radau5 3e-5, atol 1e-6 for
+    # the monotube): within 1e-4 of the peak force, sample for sample.
     np.testing.assert_allclose(force, ref["force"], rtol=0, atol=1e-4 * scale)
     assert np.median(np.abs(force - ref["force"])) < 1e-5 * scale
     for name in outputs:

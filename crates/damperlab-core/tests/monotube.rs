@@ -160,8 +160,16 @@ fn jacobian_matches_finite_differences() {
     // Rebound and compression flow, the floating piston moving, near rest.
     let cases = [
         (0.01, 0.3, [rest[0] + 8e5, rest[1] - 1e5, rest[2], 0.02]),
-        (0.01, -0.5, [rest[0] - 2e5, rest[1] + 6e5, rest[2] + 1e-3, -0.05]),
-        (-0.02, 0.05, [rest[0] + 3e4, rest[1] + 1e3, rest[2] - 2e-3, 1e-3]),
+        (
+            0.01,
+            -0.5,
+            [rest[0] - 2e5, rest[1] + 6e5, rest[2] + 1e-3, -0.05],
+        ),
+        (
+            -0.02,
+            0.05,
+            [rest[0] + 3e4, rest[1] + 1e3, rest[2] - 2e-3, 1e-3],
+        ),
         (0.0, 0.0, rest),
     ];
     for (x, v, y) in cases {
@@ -180,7 +188,11 @@ fn jacobian_matches_finite_differences() {
         // over 1 Pa, and the lift tables are piecewise linear).
         let ys = [1e6, 1e6, 1e-2, 1e-1];
         let row_max: Vec<f64> = (0..4)
-            .map(|i| (0..4).map(|j| (jac[i * 4 + j] * ys[j]).abs()).fold(0.0, f64::max))
+            .map(|i| {
+                (0..4)
+                    .map(|j| (jac[i * 4 + j] * ys[j]).abs())
+                    .fold(0.0, f64::max)
+            })
             .collect();
         for j in 0..4 {
             let h = 1e-6 * ys[j];

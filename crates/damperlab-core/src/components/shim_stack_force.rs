@@ -54,6 +54,7 @@
 //! with the opening pressure as an exact breakpoint.
 
 use super::roark_plate::{AnnularPlate, PlateResponse};
+use crate::node_index::NodeIndex;
 use crate::param::{non_negative, positive, ParamError};
 use std::f64::consts::PI;
 
@@ -508,6 +509,7 @@ impl ForceMethodStack {
             .map(|&q| self.lift(q))
             .collect::<Result<Vec<_>, _>>()?;
         Ok(LiftTable {
+            index: NodeIndex::new(&dp),
             dp,
             lift,
             circumference: self.circumference(),
@@ -521,6 +523,8 @@ pub struct LiftTable {
     dp: Vec<f64>,
     lift: Vec<f64>,
     circumference: f64,
+    /// Bucket index of `dp`.
+    index: NodeIndex,
 }
 
 impl LiftTable {
@@ -546,11 +550,7 @@ impl LiftTable {
         if dp <= 0.0 {
             return (0.0, 0.0);
         }
-        let n = self.dp.len();
-        let i = match self.dp.binary_search_by(|p| p.partial_cmp(&dp).unwrap()) {
-            Ok(i) => i.min(n - 2),
-            Err(i) => i.clamp(1, n - 1) - 1,
-        };
+        let i = self.index.interval(&self.dp, dp);
         let s = (self.lift[i + 1] - self.lift[i]) / (self.dp[i + 1] - self.dp[i]);
         ((self.lift[i] + s * (dp - self.dp[i])).max(0.0), s)
     }

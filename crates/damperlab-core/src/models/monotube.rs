@@ -536,15 +536,24 @@ impl Monotube {
         let dp = e.p1 - e.p2;
         let delta = 1e-6 * dp.abs().max(100.0);
         let q = e.flows.total();
-        let dq = (self.flows(dp + delta, input.v).total() - self.flows(dp - delta, input.v).total())
+        let dq = (self.flows(dp + delta, input.v).total()
+            - self.flows(dp - delta, input.v).total())
             / (2.0 * delta);
         // Clamps at the vapour pressure: no slope of the clamped pressure.
         let c1 = if y[0] > self.p_vap { 1.0 } else { 0.0 };
         let c2 = if y[1] > self.p_vap { 1.0 } else { 0.0 };
         let r1 = e.phi1.0.max(self.phi_vap).exp();
         let r2 = e.phi2.0.max(self.phi_vap).exp();
-        let dr1 = if e.phi1.0 > self.phi_vap { r1 * e.phi1.1 } else { 0.0 };
-        let dr2 = if e.phi2.0 > self.phi_vap { r2 * e.phi2.1 } else { 0.0 };
+        let dr1 = if e.phi1.0 > self.phi_vap {
+            r1 * e.phi1.1
+        } else {
+            0.0
+        };
+        let dr2 = if e.phi2.0 > self.phi_vap {
+            r2 * e.phi2.1
+        } else {
+            0.0
+        };
         let rbar = 0.5 * (r1 + r2);
         // w = r̄ Q(p1 − p2).
         let dw_d1 = 0.5 * dr1 * q + rbar * dq * c1;
@@ -707,8 +716,8 @@ impl DamperModel for Monotube {
 
     fn default_solver(&self) -> SolverChoice {
         SolverChoice::Radau5(SolverSettings {
-            rtol: 1e-5,
-            atol: 1e-7,
+            rtol: 3e-5,
+            atol: 1e-6,
             ..SolverSettings::default()
         })
     }

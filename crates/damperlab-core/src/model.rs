@@ -140,6 +140,34 @@ pub trait DamperModel: Send + Sync {
     }
 }
 
+/// The Jacobian `d(dy/dt)/dy` of `model` at `input`, `y` by central
+/// differences, with the step `1e-6·scale[j]` for state `j` (`scale`: the
+/// states' typical magnitudes); row-major into `jac` (`n²`). For checking a
+/// model's analytic [`DamperModel::jacobian`].
+pub fn central_difference_jacobian(
+    model: &dyn DamperModel,
+    input: &ModelInput,
+    y: &[f64],
+    scale: &[f64],
+    jac: &mut [f64],
+) {
+    let n = y.len();
+    let (mut yp, mut ym) = (y.to_vec(), y.to_vec());
+    let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
+    for j in 0..n {
+        let h = 1e-6 * scale[j];
+        yp[j] = y[j] + h;
+        ym[j] = y[j] - h;
+        model.derivatives(input, &yp, &mut fp);
+        model.derivatives(input, &ym, &mut fm);
+        for i in 0..n {
+            jac[i * n + j] = (fp[i] - fm[i]) / (2.0 * h);
+        }
+        yp[j] = y[j];
+        ym[j] = y[j];
+    }
+}
+
 /// The model's control channels and taps, checked once for a run: the control
 /// delay and every tap delay finite and `>= 0`, at most [`MAX_CONTROL_TAPS`]
 /// taps, each on one of the model's channels. Shared by the engine, the vehicle

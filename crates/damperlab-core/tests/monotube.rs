@@ -6,7 +6,7 @@ use damperlab_core::components::shim_stack_force::{
     load_radius_from_port_area, ForceMethodStack, ForceMethodStackParams, ShimLayer,
 };
 use damperlab_core::engine::{simulate, InputRecord, SolverChoice};
-use damperlab_core::model::{DamperModel, ModelInput};
+use damperlab_core::model::{central_difference_jacobian, DamperModel, ModelInput};
 use damperlab_core::models::monotube::{
     needle_area, Monotube, MonotubeParams, MonotubeValve, Needle, ValveLift,
 };
@@ -185,7 +185,7 @@ fn jacobian_matches_finite_differences() {
         // Typical magnitudes of the states: entries compare as J_ij·ys_j, to
         // 1e-3 of the row's largest (a wrong term is off by its whole size; the
         // flow slope is a difference over 1e-6 of the drop, the reference one
-        // over 1 Pa, and the lift tables are piecewise linear).
+        // over 1 Pa (`central_difference_jacobian` with the steps 1e-6·ys), and the lift tables are piecewise linear).
         let ys = [1e6, 1e6, 1e-2, 1e-1];
         let row_max: Vec<f64> = (0..4)
             .map(|i| {
@@ -194,17 +194,11 @@ fn jacobian_matches_finite_differences() {
                     .fold(0.0, f64::max)
             })
             .collect();
+        let mut fd = [0.0; 16];
+        central_difference_jacobian(&m, &input, &y, &ys, &mut fd);
         for j in 0..4 {
-            let h = 1e-6 * ys[j];
-            let (mut yp, mut ym) = (y, y);
-            yp[j] += h;
-            ym[j] -= h;
-            let (mut fp, mut fm) = ([0.0; 4], [0.0; 4]);
-            m.derivatives(&input, &yp, &mut fp);
-            m.derivatives(&input, &ym, &mut fm);
             for i in 0..4 {
-                let fd = (fp[i] - fm[i]) / (2.0 * h);
-                let an = jac[i * 4 + j];
+                let (an, fd) = (jac[i * 4 + j], fd[i * 4 + j]);
                 assert!(
                     ((an - fd) * ys[j]).abs() <= 1e-3 * row_max[i].max(1e-12),
                     "x = {x}, v = {v}, d f{i} / d y{j}: analytic {an:e}, differences {fd:e}"

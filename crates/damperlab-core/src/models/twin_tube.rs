@@ -1018,23 +1018,17 @@ mod tests {
             assert!(m.jacobian(&input, &y, &mut jac));
             // Typical magnitudes of the states, to judge tiny entries.
             let scale = [1e6, 1e6, 1e-4, 1e-5];
+            let mut fd = [0.0; 16];
+            crate::model::central_difference_jacobian(&m, &input, &y, &scale, &mut fd);
             for j in 0..4 {
-                let h = 1e-6 * scale[j];
-                let mut yp = y;
-                let mut ym = y;
-                yp[j] += h;
-                ym[j] -= h;
-                let (mut fp, mut fm) = ([0.0; 4], [0.0; 4]);
-                m.derivatives(&input, &yp, &mut fp);
-                m.derivatives(&input, &ym, &mut fm);
                 for i in 0..4 {
-                    let fd = (fp[i] - fm[i]) / (2.0 * h);
                     let row: f64 = (0..4).map(|k| jac[i * 4 + k].abs() * scale[k]).sum();
                     let tol = 1e-5 * jac[i * 4 + j].abs() + 1e-7 * row / scale[j];
                     assert!(
-                        (fd - jac[i * 4 + j]).abs() <= tol,
-                        "x {x} v {v}: J[{i}][{j}] = {} vs fd {fd}",
-                        jac[i * 4 + j]
+                        (fd[i * 4 + j] - jac[i * 4 + j]).abs() <= tol,
+                        "x {x} v {v}: J[{i}][{j}] = {} vs fd {}",
+                        jac[i * 4 + j],
+                        fd[i * 4 + j]
                     );
                 }
             }

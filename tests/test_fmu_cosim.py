@@ -395,3 +395,47 @@ def test_twin_tube_matches_damperlab_run_step_by_step(tmp_path):
     assert np.median(np.abs(force - ref)) < 1e-5 * scale
     # The restarted run is the less accurate one (the FMU is closer to the truth).
     np.testing.assert_allclose(force, stepped, rtol=0, atol=0.02 * scale)
+
+
+OIL_TEMPERATURE = """
+md, fmu, vr = open_fmu(ARGS["fmu"])
+start(md, fmu)
+t_start = get_real(md, fmu, [vr["oil_temperature"]])[0]
+if ARGS["temperature"] is not None:
+    set_real(md, fmu, [vr["oil_temperature"]], [ARGS["temperature"]])
+set_real(md, fmu, [vr["velocity"]], [0.3])
+fmu.exitInitializationMode()
+t, h = 0.0, 1e-3
+for k in range(20):
+    fmu.doStep(t, h)
+    t += h
+force = get_real(md, fmu, [vr["force"]])[0]
+try:
+    set_real(md, fmu, [vr["oil_temperature"]], [293.15])
+    late = "no error"
+except Exception as e:
+    late = type(e).__name__
+print(json.dumps({"start": t_start, "force": force, "late": late,
+                  "now": get_real(md, fmu, [vr["oil_temperature"]])[0]}))
+"""
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_oil_temperature_is_a_fixed_parameter_that_rebuilds_the_model(tmp_path, version):
+    """The twin-tube's oil temperature (K, default the sheet's 313.15) set before
+    leaving initialization gives the force of a sheet written at that temperature,
+    bit for bit; once stepping it is refused."""
+    sheet = SHEETS / "twin_tube_compact_rear.toml"
+    text = sheet.read_text()
+    hot = tmp_path / "hot.toml"
+    hot.write_text(text.replace("temperature = 313.15", "temperature = 353.15"))
+    fmu = export_fmu(sheet, tmp_path / "tt.fmu", fmi_version=version)
+    fmu_hot = export_fmu(hot, tmp_path / "hot.fmu", fmi_version=version)
+    cold = run_check(OIL_TEMPERATURE, fmu=str(fmu), temperature=None)
+    tuned = run_check(OIL_TEMPERATURE, fmu=str(fmu), temperature=353.15)
+    written = run_check(OIL_TEMPERATURE, fmu=str(fmu_hot), temperature=None)
+    assert cold["start"] == 313.15 and written["start"] == 353.15
+    assert tuned["force"] == written["force"]
+    # Thinner oil, less force (1 % at 0.3 m/s, where the flow is mostly turbulent).
+    assert tuned["force"] < 0.995 * cold["force"]
+    assert tuned["late"] == "FMICallException" and tuned["now"] == 353.15

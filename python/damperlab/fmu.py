@@ -19,8 +19,11 @@ Variables (value references fixed by ``crates/damperlab-fmu/src/cosim.rs``):
 ``force`` [N] output (1), ``displacement`` [m] (2), ``velocity`` [m/s] (3) and,
 for models that read a valve command, its control channel 0 (4, ``current`` [A]
 for valve-current models) and further channels (10, 11, ...) inputs,
-``force_scale`` [-] tunable parameter (5, default 1, multiplies the force), the
-model's named outputs (100 + i) and, in FMI 3.0, ``time`` [s] (0, independent).
+``force_scale`` [-] tunable parameter (5, default 1, multiplies the force),
+``oil_temperature`` [K] fixed parameter of the twin-tube and monotube models (6,
+default the sheet's; the library rebuilds the model for it before the first
+step), the model's named outputs (100 + i) and, in FMI 3.0, ``time`` [s] (0,
+independent).
 See docs/fmu.md.
 
 The library is ``target/release/libdamperlab_fmu.so`` of this source tree
@@ -124,14 +127,21 @@ def locate_library() -> Path:
     return p
 
 
+#: Model kinds whose sheet gives ``damper.oil.temperature`` (K), exposed as the
+#: fixed parameter ``oil_temperature`` (``crates/damperlab-fmu/src/sheet.rs``).
+OIL_TEMPERATURE_KINDS = ("twin_tube", "monotube")
+
+
 def fmu_variables(
     outputs: list[tuple[str, str]],
     uses_control: bool,
     controls: list[ControlChannel] | None = None,
+    oil_temperature: float | None = None,
 ) -> list[FmuVariable]:
     """The FMU's variables (without ``time``) for a model with these outputs and
     control channels (channel 0 at value reference 4, named ``current`` for a
-    valve-current model; channel ``k >= 1`` at ``10 + k - 1``)."""
+    valve-current model; channel ``k >= 1`` at ``10 + k - 1``) and, for a model
+    with an oil temperature (K), the fixed parameter ``oil_temperature``."""
     if uses_control and not controls:
         controls = [ControlChannel("current", "A", 0.0, "valve command current")]
     controls = controls or []
@@ -146,6 +156,18 @@ def fmu_variables(
     v.append(
         FmuVariable("force_scale", 5, "parameter", "", "factor on the force output", 1.0, "tunable")
     )
+    if oil_temperature is not None:
+        v.append(
+            FmuVariable(
+                "oil_temperature",
+                6,
+                "parameter",
+                "K",
+                "oil temperature (set before leaving initialization: the model is rebuilt)",
+                float(oil_temperature),
+                "fixed",
+            )
+        )
     for i, (name, unit) in enumerate(outputs):
         v.append(FmuVariable(name, 100 + i, "output", unit, f"model output {name}"))
     return v
@@ -295,8 +317,11 @@ def export_fmu(
     model = sheet.build()
     sheet_bytes = Path(sheet_path).read_bytes()
     token = instantiation_token(sheet_bytes)
+    oil_temperature = None
+    if sheet.model_kind in OIL_TEMPERATURE_KINDS:
+        oil_temperature = float(sheet.damper["oil"]["temperature"])
     variables = fmu_variables(
-        list(model.outputs), bool(model.uses_control), control_channels(model)
+        list(model.outputs), bool(model.uses_control), control_channels(model), oil_temperature
     )
     stamp = datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
     description = str(sheet.damper.get("description", f"damperlab {sheet.model_kind} damper"))

@@ -11,6 +11,7 @@
 //! | 3 | `velocity` | input | m/s |
 //! | 4 | control channel 0 (`current` for valve-current models) | input (models that read a control) | its unit |
 //! | 5 | `force_scale` | tunable parameter, default 1 | - |
+//! | 6 | `oil_temperature` | fixed parameter (twin-tube, monotube), default the sheet's; the model is rebuilt for it when it is set | K |
 //! | 10 + k - 1 | control channel `k >= 1` (e.g. a bypass valve command) | input | its unit |
 //! | 100 + i | the model's i-th named output | output | its unit |
 //!
@@ -34,6 +35,8 @@ pub const VR_DISPLACEMENT: u32 = 2;
 pub const VR_VELOCITY: u32 = 3;
 pub const VR_CURRENT: u32 = 4;
 pub const VR_FORCE_SCALE: u32 = 5;
+/// The oil temperature, K: a fixed parameter of the models whose sheet has one.
+pub const VR_OIL_TEMPERATURE: u32 = 6;
 pub const VR_OUTPUT0: u32 = 100;
 /// Value reference of control channel 1 (channel `k >= 1` is `VR_CONTROL1 + k - 1`).
 pub const VR_CONTROL1: u32 = 10;
@@ -83,6 +86,8 @@ struct Inputs {
 struct Start {
     inputs: Inputs,
     force_scale: f64,
+    /// Oil temperature, K (models with one).
+    oil_temperature: Option<f64>,
 }
 
 /// One co-simulation instance.
@@ -103,6 +108,10 @@ pub struct Slave {
     stepper: Stepper,
     /// Whether the state vector holds the initial state for the current inputs.
     state_ready: bool,
+    /// The build sheet, kept when the model has an oil temperature to rebuild it
+    /// for, and the temperature the current model was built with, K.
+    sheet: Option<String>,
+    oil_temperature: Option<f64>,
 }
 
 /// How the model reads its control channels: channel 0 at a dead time, and taps.
@@ -239,6 +248,7 @@ impl Slave {
         let start = Start {
             inputs,
             force_scale: 1.0,
+            oil_temperature: None,
         };
         Ok(Self {
             n_channels,
@@ -255,7 +265,48 @@ impl Slave {
             out: vec![0.0; n_out],
             stepper,
             state_ready: false,
+            sheet: None,
+            oil_temperature: None,
         })
+    }
+
+    /// Keeps the build sheet `text` of the model, so that a model with an oil
+    /// temperature ([`crate::sheet::OIL_TEMPERATURE_KINDS`]) can be rebuilt for
+    /// the parameter `oil_temperature`.
+    pub fn with_sheet(mut self, text: &str) -> Self {
+        if let Some(t) = crate::sheet::oil_temperature(text) {
+            self.sheet = Some(text.to_string());
+            self.oil_temperature = Some(t);
+            self.start.oil_temperature = Some(t);
+        }
+        self
+    }
+
+    /// Rebuilds the model from the sheet at oil temperature `t`, K (new work
+    /// arrays: only outside the step, in the instantiated and initialization
+    /// modes and at a reset).
+    fn rebuild_at(&mut self, t: f64) -> Result<(), String> {
+        if self.oil_temperature == Some(t) {
+            return Ok(());
+        }
+        let sheet = self
+            .sheet
+            .as_deref()
+            .ok_or("this FMU's model has no oil temperature")?;
+        let built = crate::sheet::build_with_oil_temperature(sheet, t)
+            .map_err(|e| format!("oil_temperature = {t} K: {e}"))?;
+        let model = built.model;
+        let (controls, n_channels) = Controls::of(model.as_ref())?;
+        self.stepper = Stepper::new(model.as_ref())?;
+        self.y = vec![0.0; model.n_states()];
+        self.n_out = model.outputs().len();
+        self.out = vec![0.0; self.n_out];
+        self.controls = controls;
+        self.n_channels = n_channels;
+        self.model = model;
+        self.oil_temperature = Some(t);
+        self.state_ready = false;
+        Ok(())
     }
 
     /// The model's kind.
@@ -280,6 +331,10 @@ impl Slave {
         self.t_start = 0.0;
         self.inputs = self.start.inputs;
         self.force_scale = self.start.force_scale;
+        if let Some(t) = self.start.oil_temperature {
+            // Built with it once already: the rebuild cannot fail.
+            let _ = self.rebuild_at(t);
+        }
         self.y.iter_mut().for_each(|v| *v = 0.0);
         self.stepper.reset();
         self.controls.clear();
@@ -311,7 +366,8 @@ impl Slave {
         matches!(
             vr,
             VR_TIME | VR_FORCE | VR_DISPLACEMENT | VR_VELOCITY | VR_FORCE_SCALE
-        ) || self.channel(vr).is_some()
+        ) || (vr == VR_OIL_TEMPERATURE && self.oil_temperature.is_some())
+            || self.channel(vr).is_some()
             || (vr >= VR_OUTPUT0 && ((vr - VR_OUTPUT0) as usize) < self.n_out)
     }
 
@@ -339,6 +395,9 @@ impl Slave {
             VR_DISPLACEMENT => Ok(self.inputs.x),
             VR_VELOCITY => Ok(self.inputs.v),
             VR_FORCE_SCALE => Ok(self.force_scale),
+            VR_OIL_TEMPERATURE if self.oil_temperature.is_some() => {
+                Ok(self.oil_temperature.unwrap_or(f64::NAN))
+            }
             VR_FORCE => {
                 self.ensure_initial_state();
                 Ok(self.force_scale * self.evaluate())
@@ -365,6 +424,19 @@ impl Slave {
             return Err(format!(
                 "value {value} for value reference {vr} must be finite"
             ));
+        }
+        if vr == VR_OIL_TEMPERATURE && self.oil_temperature.is_some() {
+            if !matches!(self.state, State::Instantiated | State::Initialization) {
+                return Err(format!(
+                    "oil_temperature (value reference {vr}) is a fixed parameter: set it \
+                     before leaving initialization mode"
+                ));
+            }
+            self.rebuild_at(value)?;
+            if self.state == State::Instantiated {
+                self.start.oil_temperature = Some(value);
+            }
+            return Ok(());
         }
         let channel = self.channel(vr);
         let slot = match (vr, channel) {
@@ -485,6 +557,60 @@ mod tests {
         let got = s.get(VR_FORCE).unwrap();
         assert!((got - f).abs() < 1e-3, "{got} vs {f}");
         assert!((s.get(VR_OUTPUT0).unwrap() - ie).abs() < 1e-6);
+    }
+
+    #[test]
+    fn oil_temperature_rebuilds_the_model_before_stepping_only() {
+        let text = include_str!("../../../examples/dampers/twin_tube_compact_rear.toml");
+        let slave = || {
+            Slave::new(build_from_text(text).unwrap().model)
+                .unwrap()
+                .with_sheet(text)
+        };
+        // The force after 20 ms at 0.3 m/s (the valves' flow established).
+        let force_at = |s: &mut Slave| {
+            s.set(VR_VELOCITY, 0.3).unwrap();
+            s.initialize();
+            let state = s.state;
+            s.state = State::Stepping;
+            for k in 0..20 {
+                s.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+            }
+            let f = s.get(VR_FORCE).unwrap();
+            s.reset();
+            s.state = state;
+            f
+        };
+        let mut warm = slave();
+        assert_eq!(warm.get(VR_OIL_TEMPERATURE).unwrap(), 313.15);
+        let f_40 = force_at(&mut slave());
+        warm.set(VR_OIL_TEMPERATURE, 353.15).unwrap();
+        let f_80 = force_at(&mut warm);
+        // The same as a sheet written at 80 C.
+        let hot = text.replace("temperature = 313.15", "temperature = 353.15");
+        let mut other = Slave::new(build_from_text(&hot).unwrap().model).unwrap();
+        assert_eq!(force_at(&mut other), f_80);
+        // Thinner oil: the valves' laminar parts pass more at the same drop, the
+        // force drops (by 1 %: at 0.3 m/s the flow is mostly turbulent).
+        assert!(f_80 < 0.995 * f_40, "{f_80} vs {f_40}");
+        // Fixed: refused once stepping, with the value kept.
+        warm.state = State::Stepping;
+        let e = warm.set(VR_OIL_TEMPERATURE, 293.15).unwrap_err();
+        assert!(e.contains("fixed parameter"), "{e}");
+        assert_eq!(warm.get(VR_OIL_TEMPERATURE).unwrap(), 353.15);
+        // A bad value names the key path and leaves the model as it was.
+        let mut cold = slave();
+        let e = cold.set(VR_OIL_TEMPERATURE, -5.0).unwrap_err();
+        assert!(e.contains("damper.oil.temperature"), "{e}");
+        assert_eq!(cold.get(VR_OIL_TEMPERATURE).unwrap(), 313.15);
+        // A reset goes back to the start value.
+        warm.reset();
+        assert_eq!(warm.get(VR_OIL_TEMPERATURE).unwrap(), 353.15);
+        // Models without an oil temperature do not have the variable.
+        let mut semi = Slave::new(build_from_text(SEMI).unwrap().model)
+            .unwrap()
+            .with_sheet(SEMI);
+        assert!(semi.get(VR_OIL_TEMPERATURE).is_err());
     }
 
     #[test]

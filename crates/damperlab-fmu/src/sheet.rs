@@ -45,6 +45,42 @@ pub struct SheetModel {
     pub model: Box<dyn DamperModel>,
 }
 
+/// The model kinds whose sheet gives the oil temperature `damper.oil.temperature`
+/// (K), which the FMU exposes as a fixed parameter.
+pub const OIL_TEMPERATURE_KINDS: [&str; 2] = ["twin_tube", "monotube"];
+
+/// The sheet's oil temperature, K, for the kinds of [`OIL_TEMPERATURE_KINDS`]
+/// (`None` for the others, or when the sheet does not parse).
+pub fn oil_temperature(text: &str) -> Option<f64> {
+    let doc: Table = text.parse().ok()?;
+    let damper = doc.get("damper")?.as_table()?;
+    let kind = damper.get("model")?.as_str()?;
+    if !OIL_TEMPERATURE_KINDS.contains(&kind) {
+        return None;
+    }
+    match damper.get("oil")?.as_table()?.get("temperature")? {
+        Value::Float(t) => Some(*t),
+        Value::Integer(t) => Some(*t as f64),
+        _ => None,
+    }
+}
+
+/// Builds the sheet with `damper.oil.temperature` set to `t` (K); errors name
+/// the key path, as [`build_from_text`]'s.
+pub fn build_with_oil_temperature(text: &str, t: f64) -> Result<SheetModel, String> {
+    let mut doc: Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| format!("build sheet is not valid TOML: {e}"))?;
+    let oil = doc
+        .get_mut("damper")
+        .and_then(Value::as_table_mut)
+        .and_then(|d| d.get_mut("oil"))
+        .and_then(Value::as_table_mut)
+        .ok_or("damper.oil: is required for an oil temperature")?;
+    oil.insert("temperature".to_string(), Value::Float(t));
+    build_from_text(&doc.to_string())
+}
+
 /// Parses the sheet text and builds its model. Errors name the key path
 /// (`damper.rebound.c: ...`).
 pub fn build_from_text(text: &str) -> Result<SheetModel, String> {

@@ -20,13 +20,13 @@ the noise, as the lookup model shows (a 2 us step whose raw worst case is
 hundreds of us). Targets (issue 9): mean < 20 us for an algebraic model, worst
 case < 200 us for a physical one. The physical models here are the stateful ones
 the FMU library builds: the twin-tube Advanced Damper Model (4 states, stiff,
-Radau5 at rtol 1e-6: the heaviest per step), the seed-004 monotube (4 states,
-Radau5), the seed-003 hydropneumatic strut (8 states, Dormand-Prince), a linear
-damper with gas, friction and series stiffness, and the semi-active linear damper
-with dead time and lag. The seed-004 monotube runs a second time with the inputs'
-derivatives set: its floating piston is a lightly damped oscillator of a few kHz
-on the oil column, which the held inputs' jump at every communication point
-excites and the error control then resolves.
+Radau5 at rtol 1e-6: the stiffest), the seed-004 monotube (4 states, Radau5 at
+rtol 3e-5: the heaviest per step), the seed-003 hydropneumatic strut (8 states,
+Dormand-Prince), a linear damper with gas, friction and series stiffness, and the
+semi-active linear damper with dead time and lag. The seed-004 monotube runs a
+second time with the inputs' derivatives set: its floating piston is a lightly
+damped oscillator of a few kHz on the oil column, which the held inputs' jump at
+every communication point excites and the error control then resolves.
 """
 
 from __future__ import annotations

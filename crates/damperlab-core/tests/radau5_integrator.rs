@@ -9,6 +9,9 @@ use damperlab_core::integrators::*;
 #[path = "common/counting_allocator.rs"]
 mod counting_allocator;
 use counting_allocator::allocations;
+#[path = "common/ode.rs"]
+mod ode;
+use ode::{Robertson, ROBERTSON_40};
 
 fn settings(rtol: f64, atol: f64) -> SolverSettings {
     SolverSettings {
@@ -17,38 +20,6 @@ fn settings(rtol: f64, atol: f64) -> SolverSettings {
         ..SolverSettings::default()
     }
 }
-
-/// Robertson (1966) with its analytic Jacobian (Hairer & Wanner II, IV.1).
-struct Robertson;
-
-impl OdeSystem for Robertson {
-    fn dim(&self) -> usize {
-        3
-    }
-    fn rhs(&mut self, _t: f64, y: &[f64], d: &mut [f64]) {
-        d[0] = -0.04 * y[0] + 1e4 * y[1] * y[2];
-        d[1] = 0.04 * y[0] - 1e4 * y[1] * y[2] - 3e7 * y[1] * y[1];
-        d[2] = 3e7 * y[1] * y[1];
-    }
-    fn jacobian(&mut self, _t: f64, y: &[f64], j: &mut [f64]) -> bool {
-        j.copy_from_slice(&[
-            -0.04,
-            1e4 * y[2],
-            1e4 * y[1],
-            0.04,
-            -1e4 * y[2] - 6e7 * y[1],
-            -1e4 * y[1],
-            0.0,
-            6e7 * y[1],
-            0.0,
-        ]);
-        true
-    }
-}
-
-/// Hairer & Wanner's reference values of Robertson at t = 40 (as in
-/// `stiff_solver.rs`).
-const ROBERTSON_40: [f64; 3] = [0.7158270687193135, 9.185534764529399e-6, 0.2841637457458749];
 
 /// Van der Pol, μ = 1000, `y1' = y2, y2' = μ (1 - y1²) y2 - y1` (finite-difference
 /// Jacobian).
@@ -137,11 +108,18 @@ fn robertson_over_short_intervals_meets_the_reference() {
     let mut drift: f64 = 0.0;
     for k in 0..400 {
         let (t0, t1) = (k as f64 * 0.1, (k + 1) as f64 * 0.1);
-        let st = integ.advance(&mut Robertson, t0, t1, &mut y).unwrap();
+        let st = integ
+            .advance(&mut Robertson::new(true), t0, t1, &mut y)
+            .unwrap();
         total.add(&st);
         drift = drift.max((y.iter().sum::<f64>() - 1.0).abs());
     }
-    let whole = solve_at(&mut Robertson, s.clone(), &[1.0, 0.0, 0.0], &[0.0, 40.0]);
+    let whole = solve_at(
+        &mut Robertson::new(true),
+        s.clone(),
+        &[1.0, 0.0, 0.0],
+        &[0.0, 40.0],
+    );
     for c in 0..3 {
         let rel = (y[c] - ROBERTSON_40[c]).abs() / ROBERTSON_40[c];
         let rel_solve = (whole[1][c] - ROBERTSON_40[c]).abs() / ROBERTSON_40[c];
@@ -162,7 +140,7 @@ fn robertson_over_short_intervals_meets_the_reference() {
         let mut end = yf;
         fresh.add(
             &solver
-                .solve(&mut Robertson, &yf, &[t0, t1], &mut |i, v| {
+                .solve(&mut Robertson::new(true), &yf, &[t0, t1], &mut |i, v| {
                     if i == 1 {
                         end.copy_from_slice(v)
                     }
@@ -445,7 +423,7 @@ fn advance_does_not_allocate() {
         let (t0, t1) = (k as f64, (k + 1) as f64);
         total.add(&integ.advance(&mut VanDerPol, t0, t1, &mut y).unwrap());
         total.add(
-            &rob.advance(&mut Robertson, t0 * 0.01, t1 * 0.01, &mut yr)
+            &rob.advance(&mut Robertson::new(true), t0 * 0.01, t1 * 0.01, &mut yr)
                 .unwrap(),
         );
         if k == 1000 {

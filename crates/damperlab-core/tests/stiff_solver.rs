@@ -10,7 +10,7 @@ use counting_allocator::allocations;
 
 #[path = "common/ode.rs"]
 mod ode;
-use ode::{run, slope, sys};
+use ode::{run, slope, sys, Robertson, ROBERTSON_40};
 
 fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
     (0..n)
@@ -267,58 +267,9 @@ fn dense_output_accuracy_adaptive() {
 // Robertson's chemical kinetics
 // ---------------------------------------------------------------------------
 
-/// Robertson (1966): y1' = -k1 y1 + k3 y2 y3, y2' = k1 y1 - k3 y2 y3 - k2 y2²,
-/// y3' = k2 y2², with k1 = 0.04, k2 = 3e7, k3 = 1e4 (Hairer & Wanner II, IV.1).
-struct Robertson {
-    analytic: bool,
-    rhs_calls: u64,
-    jac_calls: u64,
-}
-
-impl Robertson {
-    fn new(analytic: bool) -> Self {
-        Self {
-            analytic,
-            rhs_calls: 0,
-            jac_calls: 0,
-        }
-    }
-}
-
-impl OdeSystem for Robertson {
-    fn dim(&self) -> usize {
-        3
-    }
-    fn rhs(&mut self, _t: f64, y: &[f64], d: &mut [f64]) {
-        self.rhs_calls += 1;
-        d[0] = -0.04 * y[0] + 1e4 * y[1] * y[2];
-        d[1] = 0.04 * y[0] - 1e4 * y[1] * y[2] - 3e7 * y[1] * y[1];
-        d[2] = 3e7 * y[1] * y[1];
-    }
-    fn jacobian(&mut self, _t: f64, y: &[f64], j: &mut [f64]) -> bool {
-        if !self.analytic {
-            return false;
-        }
-        self.jac_calls += 1;
-        j.copy_from_slice(&[
-            -0.04,
-            1e4 * y[2],
-            1e4 * y[1],
-            0.04,
-            -1e4 * y[2] - 6e7 * y[1],
-            -1e4 * y[1],
-            0.0,
-            6e7 * y[1],
-            0.0,
-        ]);
-        true
-    }
-}
-
-/// Reference values: Hairer & Wanner's at t = 40; both rows agree to ~1e-12
+/// Reference values: Hairer & Wanner's at t = 40 (`ROBERTSON_40`, common/ode.rs); both rows agree to ~1e-12
 /// with scipy's LSODA, BDF and Radau at rtol = 1e-13, atol = 1e-20, which give
 /// the t = 4e5 row.
-const ROBERTSON_40: [f64; 3] = [0.7158270687193135, 9.185534764529399e-6, 0.2841637457458749];
 const ROBERTSON_4E5: [f64; 3] = [
     4.938274521029553e-3,
     1.9849940879744575e-8,

@@ -1,7 +1,9 @@
 //! Adaptive explicit Runge-Kutta method of Dormand & Prince, order 5(4), with
 //! dense output: see [`DormandPrince`].
 
-use super::{check_solve_input, OdeSystem, Solver, SolverError, SolverSettings, SolverStats};
+use super::{
+    check_solve_input, observe_initial, OdeSystem, Solver, SolverError, SolverSettings, SolverStats,
+};
 
 use super::dopri5_tableau::*;
 
@@ -313,27 +315,9 @@ impl Solver for DormandPrince {
         let s = &self.settings;
         s.validate()?;
         let mut stats = SolverStats::default();
-        let Some((&t0, &t_end)) = t_out.first().zip(t_out.last()) else {
+        let Some((t0, t_end, mut next)) = observe_initial(y0, t_out, observe) else {
             return Ok(stats);
         };
-
-        // Output times at the initial time (possibly repeated).
-        observe(0, y0);
-        let mut next = 1;
-        while next < t_out.len() && t_out[next] <= t0 {
-            observe(next, y0);
-            next += 1;
-        }
-        if next == t_out.len() {
-            return Ok(stats);
-        }
-        if y0.is_empty() {
-            // Nothing to integrate: the (empty) state is known at every time.
-            for i in next..t_out.len() {
-                observe(i, y0);
-            }
-            return Ok(stats);
-        }
 
         let mut w = Work::new(y0);
         sys.rhs(t0, &w.y, &mut w.k1);

@@ -191,6 +191,35 @@ pub trait Solver {
     ) -> Result<SolverStats, SolverError>;
 }
 
+/// Reports the output times at the initial time `t_out[0]` (possibly
+/// repeated) with `y0`, and all of them for an empty state (nothing to
+/// integrate). Returns `(t0, t_end, next)`, `next` the first output time still
+/// to be reached, or `None` when every output time has been reported. Shared by
+/// the adaptive solvers.
+pub(crate) fn observe_initial(
+    y0: &[f64],
+    t_out: &[f64],
+    observe: &mut dyn FnMut(usize, &[f64]),
+) -> Option<(f64, f64, usize)> {
+    let (&t0, &t_end) = t_out.first().zip(t_out.last())?;
+    observe(0, y0);
+    let mut next = 1;
+    while next < t_out.len() && t_out[next] <= t0 {
+        observe(next, y0);
+        next += 1;
+    }
+    if next == t_out.len() {
+        return None;
+    }
+    if y0.is_empty() {
+        for i in next..t_out.len() {
+            observe(i, y0);
+        }
+        return None;
+    }
+    Some((t0, t_end, next))
+}
+
 /// Checks the arguments common to every solver.
 pub(crate) fn check_solve_input(
     sys: &dyn OdeSystem,

@@ -2,7 +2,9 @@
 //! stiff systems, with dense output: see [`Radau5`].
 
 use super::linalg::{lu_factor, lu_factor_complex, lu_solve, lu_solve_complex};
-use super::{check_solve_input, OdeSystem, Solver, SolverError, SolverSettings, SolverStats};
+use super::{
+    check_solve_input, observe_initial, OdeSystem, Solver, SolverError, SolverSettings, SolverStats,
+};
 
 /// Unit of round-off used in the safeguards below.
 const UROUND: f64 = f64::EPSILON;
@@ -1211,27 +1213,9 @@ impl Solver for Radau5 {
         check_solve_input(sys, y0, t_out)?;
         check_settings(&self.settings)?;
         let mut stats = SolverStats::default();
-        let Some((&t0, &t_end)) = t_out.first().zip(t_out.last()) else {
+        let Some((t0, t_end, mut next)) = observe_initial(y0, t_out, observe) else {
             return Ok(stats);
         };
-
-        // Output times at the initial time (possibly repeated).
-        observe(0, y0);
-        let mut next = 1;
-        while next < t_out.len() && t_out[next] <= t0 {
-            observe(next, y0);
-            next += 1;
-        }
-        if next == t_out.len() {
-            return Ok(stats);
-        }
-        if y0.is_empty() {
-            // Nothing to integrate: the (empty) state is known at every time.
-            for i in next..t_out.len() {
-                observe(i, y0);
-            }
-            return Ok(stats);
-        }
 
         let mut integ = Radau5Integrator::unchecked(self.settings.clone(), y0.len());
         integ.w.y.copy_from_slice(y0);

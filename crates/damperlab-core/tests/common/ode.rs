@@ -1,5 +1,6 @@
-//! Helpers shared by the solver tests: an ODE system from a closure, a run that
-//! collects every output, and a least-squares slope (for convergence orders).
+//! Helpers shared by the solver tests: an ODE system from a closure, Robertson's
+//! stiff kinetics with its reference values, a run that collects every output,
+//! and a least-squares slope (for convergence orders).
 //! Include with `#[path = "common/ode.rs"] mod ode;`.
 #![allow(dead_code)]
 
@@ -52,3 +53,56 @@ pub fn slope(xs: &[f64], ys: &[f64]) -> f64 {
     let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
     sxy / sxx
 }
+
+/// Robertson (1966): y1' = -k1 y1 + k3 y2 y3, y2' = k1 y1 - k3 y2 y3 - k2 y2²,
+/// y3' = k2 y2², with k1 = 0.04, k2 = 3e7, k3 = 1e4 (Hairer & Wanner II, IV.1).
+/// `analytic`: whether it provides its Jacobian (else implicit solvers use
+/// finite differences); it counts its right-hand sides and Jacobians.
+pub struct Robertson {
+    pub analytic: bool,
+    pub rhs_calls: u64,
+    pub jac_calls: u64,
+}
+
+impl Robertson {
+    pub fn new(analytic: bool) -> Self {
+        Self {
+            analytic,
+            rhs_calls: 0,
+            jac_calls: 0,
+        }
+    }
+}
+
+impl OdeSystem for Robertson {
+    fn dim(&self) -> usize {
+        3
+    }
+    fn rhs(&mut self, _t: f64, y: &[f64], d: &mut [f64]) {
+        self.rhs_calls += 1;
+        d[0] = -0.04 * y[0] + 1e4 * y[1] * y[2];
+        d[1] = 0.04 * y[0] - 1e4 * y[1] * y[2] - 3e7 * y[1] * y[1];
+        d[2] = 3e7 * y[1] * y[1];
+    }
+    fn jacobian(&mut self, _t: f64, y: &[f64], j: &mut [f64]) -> bool {
+        if !self.analytic {
+            return false;
+        }
+        self.jac_calls += 1;
+        j.copy_from_slice(&[
+            -0.04,
+            1e4 * y[2],
+            1e4 * y[1],
+            0.04,
+            -1e4 * y[2] - 6e7 * y[1],
+            -1e4 * y[1],
+            0.0,
+            6e7 * y[1],
+            0.0,
+        ]);
+        true
+    }
+}
+
+/// Hairer & Wanner's reference values of [`Robertson`] at t = 40.
+pub const ROBERTSON_40: [f64; 3] = [0.7158270687193135, 9.185534764529399e-6, 0.2841637457458749];

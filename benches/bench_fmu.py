@@ -177,29 +177,30 @@ def run(machine: str) -> list[dict]:
         tmp = Path(d)
         (tmp / "series.toml").write_text(SERIES)
         (tmp / "semi_active.toml").write_text(SEMI_ACTIVE)
+        monotube = EXAMPLES / "seed004_damper1_closed.toml"
+        # (label, sheet, whether the inputs' derivatives are set too)
         cases = [
-            ("lookup (algebraic)", EXAMPLES / "lookup_compact_rear.toml"),
-            ("linear + gas + friction + series stiffness (1 state)", tmp / "series.toml"),
-            ("semi-active linear, dead time + lag (1 state)", tmp / "semi_active.toml"),
-            ("twin-tube physical (4 states, Radau5)", EXAMPLES / "twin_tube_compact_rear.toml"),
+            ("lookup (algebraic)", EXAMPLES / "lookup_compact_rear.toml", False),
+            ("linear + gas + friction + series stiffness (1 state)", tmp / "series.toml", False),
+            ("semi-active linear, dead time + lag (1 state)", tmp / "semi_active.toml", False),
             (
-                "monotube physical, seed 004 (4 states, Radau5)",
-                EXAMPLES / "seed004_damper1_closed.toml",
+                "twin-tube physical (4 states, Radau5)",
+                EXAMPLES / "twin_tube_compact_rear.toml",
+                False,
             ),
+            ("monotube physical, seed 004 (4 states, Radau5)", monotube, False),
             (
                 "hydropneumatic physical, seed 003 (8 states, Dormand-Prince)",
                 EXAMPLES / "physical" / "hydropneumatic_seed003.toml",
+                False,
             ),
+            ("monotube physical, seed 004, with input derivatives", monotube, True),
         ]
-        cases.append(
-            (
-                "monotube physical, seed 004, with input derivatives",
-                EXAMPLES / "seed004_damper1_closed.toml",
-            )
-        )
-        for label, sheet in cases:
-            fmu = export_fmu(sheet, tmp / f"{sheet.stem}.fmu", fmi_version=2, step=1e-3)
-            r = time_do_step(fmu, derivatives="input derivatives" in label)
+        fmus: dict[Path, Path] = {}
+        for label, sheet, derivatives in cases:
+            if sheet not in fmus:
+                fmus[sheet] = export_fmu(sheet, tmp / f"{sheet.stem}.fmu", fmi_version=2, step=1e-3)
+            r = time_do_step(fmus[sheet], derivatives=derivatives)
             for key, value, unit in (
                 ("mean", r["mean"] * 1e6, "us"),
                 ("worst case (per-step least of 3 runs)", r["worst"] * 1e6, "us"),

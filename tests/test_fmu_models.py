@@ -109,6 +109,20 @@ print(json.dumps({k: r[k].tolist() for k in ["time", "force"] + ARGS["outputs"]}
 H = 1e-3
 
 
+def simulate_fmu(fmu: Path, t, x, v, cmd: dict[str, np.ndarray], outputs: list[str]) -> dict:
+    """FMPy's ``simulate_fmu`` of the FMU on these samples (a subprocess)."""
+    return run_check(
+        SIMULATE_FMU,
+        fmu=str(fmu),
+        t=t.tolist(),
+        x=x.tolist(),
+        v=v.tolist(),
+        controls={k: a.tolist() for k, a in cmd.items()},
+        outputs=outputs,
+        h=H,
+    )
+
+
 def sine_input() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     t = np.arange(0, 0.3 + H / 2, H)
     w = 2 * np.pi * 6.0
@@ -194,16 +208,7 @@ def test_simulate_fmu_matches_damperlab_on_the_same_held_input(tmp_path, kind, v
     model = load_sheet(sheet).build()
     outputs = {"adjustable": ["effective_current"], "bouc_wen": ["effective_current"]}.get(kind, [])
     fmu = export_fmu(sheet, tmp_path / f"{kind}.fmu", fmi_version=version)
-    got = run_check(
-        SIMULATE_FMU,
-        fmu=str(fmu),
-        t=t.tolist(),
-        x=x.tolist(),
-        v=v.tolist(),
-        controls={k: a.tolist() for k, a in cmd.items()},
-        outputs=outputs,
-        h=H,
-    )
+    got = simulate_fmu(fmu, t, x, v, cmd, outputs)
     np.testing.assert_allclose(got["time"], t, atol=1e-9)
     ref = held_reference(model, kind, t, x, v, cmd)
     force = np.array(got["force"])
@@ -308,16 +313,7 @@ def test_sheets_that_lean_on_defaults_build_the_same_damper(tmp_path, kind):
     t, x, v = t[:151], x[:151], v[:151]
     cmd = commands(kind, t)
     fmu = export_fmu(sheet, tmp_path / f"{kind}.fmu", fmi_version=2)
-    got = run_check(
-        SIMULATE_FMU,
-        fmu=str(fmu),
-        t=t.tolist(),
-        x=x.tolist(),
-        v=v.tolist(),
-        controls={k: a.tolist() for k, a in cmd.items()},
-        outputs=[],
-        h=H,
-    )
+    got = simulate_fmu(fmu, t, x, v, cmd, [])
     force = np.array(got["force"])
     ref = held_reference(model, kind, t, x, v, cmd)["force"]
     scale = np.max(np.abs(ref))

@@ -76,16 +76,20 @@ def gas_offset(damper: dict[str, Any]) -> float:
     return a_rod * (float(damper["gas_pressure"]) - P_ATM)
 
 
+def sine(v_peak: float, cycles: int, samples: int) -> tuple[np.ndarray, ...]:
+    """``cycles`` cycles of the ±15 mm sinusoid of peak velocity ``v_peak`` on
+    ``samples + 1`` points: ``(t, x, v, f)``, ``f`` its frequency, Hz."""
+    w = v_peak / AMPLITUDE
+    f = w / (2.0 * math.pi)
+    t = np.linspace(0.0, cycles / f, samples + 1)
+    return t, AMPLITUDE * np.sin(w * t), AMPLITUDE * w * np.cos(w * t), f
+
+
 def sine_peaks(damper: dict[str, Any], v_peak: float, cycles: int = 2) -> tuple[float, float]:
     """(rebound, compression) damping force (N, signed) at the peak velocity of a
     ±15 mm sinusoid of peak velocity ``v_peak``, last cycle, gas force removed."""
     model = _core.monotube(damper)
-    w = v_peak / AMPLITUDE
-    f = w / (2.0 * math.pi)
-    n = 300 * cycles
-    t = np.linspace(0.0, cycles / f, n + 1)
-    x = AMPLITUDE * np.sin(w * t)
-    v = AMPLITUDE * w * np.cos(w * t)
+    t, x, v, f = sine(v_peak, cycles, 300 * cycles)
     force = np.asarray(_core.simulate(model, t, x, v)["force"]) + gas_offset(damper)
     last = t >= t[-1] - 1.0 / f
     i_r = int(np.argmax(np.where(last, v, -np.inf)))
@@ -143,11 +147,7 @@ def loop_low_speed_maximum(damper: dict[str, Any]) -> float:
     """Largest |damping force| at |v| <= 0.05 m/s on the last cycle of the
     0.4 m/s sinusoid (the reading of a continuous F-v loop), N."""
     model = _core.monotube(damper)
-    w = TOP_SPEED / AMPLITUDE
-    f = w / (2.0 * math.pi)
-    t = np.linspace(0.0, 2.0 / f, 4001)
-    x = AMPLITUDE * np.sin(w * t)
-    v = AMPLITUDE * w * np.cos(w * t)
+    t, x, v, f = sine(TOP_SPEED, 2, 4000)
     force = np.asarray(_core.simulate(model, t, x, v)["force"]) + gas_offset(damper)
     sel = (t >= t[-1] - 1.0 / f) & (np.abs(v) <= LOW_SPEED)
     return float(np.max(np.abs(force[sel])))
@@ -232,11 +232,7 @@ def sensitivity_figure(
 def peak_flows(damper: dict[str, Any], v_peak: float) -> dict[str, float]:
     """Flows (m³/s, magnitudes) at the rebound peak velocity of the last cycle."""
     model = _core.monotube(damper)
-    w = v_peak / AMPLITUDE
-    f = w / (2.0 * math.pi)
-    t = np.linspace(0.0, 2.0 / f, 601)
-    x = AMPLITUDE * np.sin(w * t)
-    v = AMPLITUDE * w * np.cos(w * t)
+    t, x, v, f = sine(v_peak, 2, 600)
     out = _core.simulate(model, t, x, v)["outputs"]
     i = int(np.argmax(np.where(t >= t[-1] - 1.0 / f, v, -np.inf)))
     return {k[5:]: abs(float(out[k][i])) for k in out if k.startswith("flow_")}

@@ -295,6 +295,39 @@ fn integrating_the_flows_returns_the_displacement() {
     }
 }
 
+/// Checks a valve's open fraction `f` (sampled at `fs` on `t`) against the
+/// response-time schedule `tr` of a command that opens at `t_on` and closes at
+/// `t_off`: 0.05, 0.95 and 1 of the way at 0.5, 1 and 1.5 `tr` after each switch
+/// (to 3 % of the model's own curve, which the fraction follows to 1e-5).
+fn assert_switching(
+    m: &Hydropneumatic,
+    t: &[f64],
+    f: &[f64],
+    fs: f64,
+    tr: f64,
+    t_on: f64,
+    t_off: f64,
+) {
+    for (dt, way) in [(0.5, 0.05), (1.0, 0.95), (1.5, 1.0)] {
+        let i = ((t_on + dt * tr) * fs).round() as usize;
+        let expect = m.open_fraction((t[i] - t_on) / tr);
+        assert!(
+            (f[i] - expect).abs() < 1e-5,
+            "open {dt} t_r: {} vs {expect}",
+            f[i]
+        );
+        assert!((expect - way).abs() < 0.03);
+        let i = ((t_off + dt * tr) * fs).round() as usize;
+        let expect = m.open_fraction(1.5 - (t[i] - t_off) / tr);
+        assert!(
+            (f[i] - expect).abs() < 1e-5,
+            "close {dt} t_r: {} vs {expect}",
+            f[i]
+        );
+        assert!((expect - (1.0 - way)).abs() < 0.03);
+    }
+}
+
 #[test]
 fn valve_fraction_follows_the_switching_schedule() {
     // Constant response time 50 ms.
@@ -312,24 +345,7 @@ fn valve_fraction_follows_the_switching_schedule() {
     let o = run(&m, &t, &x, &v, &u);
     let f3 = out(&m, &o, "valve_fraction_3");
     let (t_on, t_off, tr) = (0.1 - 0.5 / fs, 0.4 - 0.5 / fs, 0.05);
-    for (dt, f) in [(0.5, 0.05), (1.0, 0.95), (1.5, 1.0)] {
-        let i = ((t_on + dt * tr) * fs).round() as usize;
-        let expect = m.open_fraction((t[i] - t_on) / tr);
-        assert!(
-            (f3[i] - expect).abs() < 1e-5,
-            "open {dt} t_r: {} vs {expect}",
-            f3[i]
-        );
-        assert!((expect - f).abs() < 0.03);
-        let i = ((t_off + dt * tr) * fs).round() as usize;
-        let expect = m.open_fraction(1.5 - (t[i] - t_off) / tr);
-        assert!(
-            (f3[i] - expect).abs() < 1e-5,
-            "close {dt} t_r: {} vs {expect}",
-            f3[i]
-        );
-        assert!((expect - (1.0 - f)).abs() < 0.03);
-    }
+    assert_switching(&m, &t, &f3, fs, tr, t_on, t_off);
 }
 
 #[test]
@@ -533,25 +549,7 @@ fn a_bypass_valve_switches_by_its_channel_on_the_response_time_schedule() {
     let f1 = out(&m, &o, "valve_fraction_1");
     let trs = out(&m, &o, "valve_1_response_time");
     assert!(trs.iter().all(|&x| (x - tr).abs() < 1e-12));
-    for (dt, f) in [(0.5, 0.05), (1.0, 0.95), (1.5, 1.0)] {
-        // Closing: 1 -> 0.95 -> 0.05 -> 0 at 0.5, 1, 1.5 t_r.
-        let i = ((t_close + dt * tr) * fs).round() as usize;
-        let expect = m.open_fraction(1.5 - (t[i] - t_close) / tr);
-        assert!(
-            (f1[i] - expect).abs() < 1e-5,
-            "close {dt} t_r: {} vs {expect}",
-            f1[i]
-        );
-        assert!((expect - (1.0 - f)).abs() < 0.03);
-        let i = ((t_open + dt * tr) * fs).round() as usize;
-        let expect = m.open_fraction((t[i] - t_open) / tr);
-        assert!(
-            (f1[i] - expect).abs() < 1e-5,
-            "open {dt} t_r: {} vs {expect}",
-            f1[i]
-        );
-        assert!((expect - f).abs() < 0.03);
-    }
+    assert_switching(&m, &t, &f1, fs, tr, t_open, t_close);
     // The damper drop is the blend f P_do + (1 - f) P_dc of the tables at q_1 = q
     // (valve 3 closed), at every sample, so the force follows the valve.
     let (p1, p2) = (out(&m, &o, "pressure_1"), out(&m, &o, "pressure_2"));

@@ -270,21 +270,22 @@ impl Slave {
         })
     }
 
-    /// Keeps the build sheet `text` of the model, so that a model with an oil
-    /// temperature ([`crate::sheet::OIL_TEMPERATURE_KINDS`]) can be rebuilt for
-    /// the parameter `oil_temperature`.
-    pub fn with_sheet(mut self, text: &str) -> Self {
-        if let Some(t) = crate::sheet::oil_temperature(text) {
+    /// Keeps the build sheet `text` of a model built at oil temperature
+    /// `oil_temperature` (K; `None` for the kinds without one, see
+    /// [`crate::sheet::OIL_TEMPERATURE_KINDS`]), so that it can be rebuilt for the
+    /// parameter `oil_temperature`.
+    pub fn with_sheet(mut self, text: &str, oil_temperature: Option<f64>) -> Self {
+        if oil_temperature.is_some() {
             self.sheet = Some(text.to_string());
-            self.oil_temperature = Some(t);
-            self.start.oil_temperature = Some(t);
+            self.oil_temperature = oil_temperature;
+            self.start.oil_temperature = oil_temperature;
         }
         self
     }
 
     /// Rebuilds the model from the sheet at oil temperature `t`, K (new work
     /// arrays: only outside the step, in the instantiated and initialization
-    /// modes and at a reset).
+    /// modes and at a reset). Inputs, parameters, time and state machine stay.
     fn rebuild_at(&mut self, t: f64) -> Result<(), String> {
         if self.oil_temperature == Some(t) {
             return Ok(());
@@ -295,15 +296,15 @@ impl Slave {
             .ok_or("this FMU's model has no oil temperature")?;
         let built = crate::sheet::build_with_oil_temperature(sheet, t)
             .map_err(|e| format!("oil_temperature = {t} K: {e}"))?;
-        let model = built.model;
-        let (controls, n_channels) = Controls::of(model.as_ref())?;
-        self.stepper = Stepper::new(model.as_ref())?;
-        self.y = vec![0.0; model.n_states()];
-        self.n_out = model.outputs().len();
-        self.out = vec![0.0; self.n_out];
-        self.controls = controls;
-        self.n_channels = n_channels;
-        self.model = model;
+        // The model's parts as a new instance makes them.
+        let fresh = Slave::new(built.model)?;
+        self.model = fresh.model;
+        self.controls = fresh.controls;
+        self.n_channels = fresh.n_channels;
+        self.stepper = fresh.stepper;
+        self.n_out = fresh.n_out;
+        self.y = fresh.y;
+        self.out = fresh.out;
         self.oil_temperature = Some(t);
         self.state_ready = false;
         Ok(())
@@ -563,9 +564,11 @@ mod tests {
     fn oil_temperature_rebuilds_the_model_before_stepping_only() {
         let text = include_str!("../../../examples/dampers/twin_tube_compact_rear.toml");
         let slave = || {
-            Slave::new(build_from_text(text).unwrap().model)
+            let built = build_from_text(text).unwrap();
+            assert_eq!(built.oil_temperature, Some(313.15));
+            Slave::new(built.model)
                 .unwrap()
-                .with_sheet(text)
+                .with_sheet(text, built.oil_temperature)
         };
         // The force after 20 ms at 0.3 m/s (the valves' flow established).
         let force_at = |s: &mut Slave| {
@@ -607,9 +610,11 @@ mod tests {
         warm.reset();
         assert_eq!(warm.get(VR_OIL_TEMPERATURE).unwrap(), 353.15);
         // Models without an oil temperature do not have the variable.
-        let mut semi = Slave::new(build_from_text(SEMI).unwrap().model)
+        let built = build_from_text(SEMI).unwrap();
+        assert_eq!(built.oil_temperature, None);
+        let mut semi = Slave::new(built.model)
             .unwrap()
-            .with_sheet(SEMI);
+            .with_sheet(SEMI, built.oil_temperature);
         assert!(semi.get(VR_OIL_TEMPERATURE).is_err());
     }
 

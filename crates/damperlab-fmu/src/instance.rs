@@ -186,7 +186,7 @@ pub fn load(resources: &Path, token: Option<&str>) -> Result<Slave, String> {
         None => return Err("GUID/instantiation token is NULL".to_string()),
     }
     let built = build_from_text(&text).map_err(|e| format!("{}: {e}", sheet.display()))?;
-    Ok(Slave::new(built.model)?.with_sheet(&text))
+    Ok(Slave::new(built.model)?.with_sheet(&text, built.oil_temperature))
 }
 
 /// Runs `f`, turning a panic into `on_panic` (a panic must not cross the C ABI).

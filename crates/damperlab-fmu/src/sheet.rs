@@ -43,27 +43,14 @@ pub struct SheetModel {
     pub name: String,
     /// The core model.
     pub model: Box<dyn DamperModel>,
+    /// `damper.oil.temperature`, K, for the kinds of [`OIL_TEMPERATURE_KINDS`]
+    /// (`None` for the others).
+    pub oil_temperature: Option<f64>,
 }
 
 /// The model kinds whose sheet gives the oil temperature `damper.oil.temperature`
 /// (K), which the FMU exposes as a fixed parameter.
 pub const OIL_TEMPERATURE_KINDS: [&str; 2] = ["twin_tube", "monotube"];
-
-/// The sheet's oil temperature, K, for the kinds of [`OIL_TEMPERATURE_KINDS`]
-/// (`None` for the others, or when the sheet does not parse).
-pub fn oil_temperature(text: &str) -> Option<f64> {
-    let doc: Table = text.parse().ok()?;
-    let damper = doc.get("damper")?.as_table()?;
-    let kind = damper.get("model")?.as_str()?;
-    if !OIL_TEMPERATURE_KINDS.contains(&kind) {
-        return None;
-    }
-    match damper.get("oil")?.as_table()?.get("temperature")? {
-        Value::Float(t) => Some(*t),
-        Value::Integer(t) => Some(*t as f64),
-        _ => None,
-    }
-}
 
 /// Builds the sheet with `damper.oil.temperature` set to `t` (K); errors name
 /// the key path, as [`build_from_text`]'s.
@@ -169,7 +156,21 @@ pub fn build_from_text(text: &str) -> Result<SheetModel, String> {
             ))
         }
     };
-    Ok(SheetModel { name, model })
+    // Read (and checked) by the model's reader: here only kept.
+    let oil_temperature = if OIL_TEMPERATURE_KINDS.contains(&kind.as_str()) {
+        damper
+            .get("oil")
+            .and_then(Value::as_table)
+            .and_then(|oil| oil.get("temperature"))
+            .and_then(|t| t.as_float().or(t.as_integer().map(|i| i as f64)))
+    } else {
+        None
+    };
+    Ok(SheetModel {
+        name,
+        model,
+        oil_temperature,
+    })
 }
 
 /// Keys every `[damper]` table may have besides its model's.

@@ -327,15 +327,7 @@ def fit_bouc_wen(
     cost = 0.5 * float(r @ r)
     se = standard_errors(jq, 2.0 * cost / max(m - p, 1))
     params = [
-        ParameterEstimate(
-            key=k,
-            value=float(v),
-            initial=float(v0),
-            std_error=float(e),
-            ci95_low=float(v - 1.96 * e),
-            ci95_high=float(v + 1.96 * e),
-            stage=stage,
-        )
+        ParameterEstimate.from_fit(k, v, v0, e, stage)
         for k, v, v0, e in zip(keys, x_fit, x0, se, strict=True)
     ]
     message = str(sol.message)

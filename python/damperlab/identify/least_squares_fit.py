@@ -165,16 +165,8 @@ def fit_keys(
     se = standard_errors(np.asarray(sol.jac), 2.0 * sol.cost / max(m - p, 1)) * s
     x_fit = sol.x * s
     params = [
-        ParameterEstimate(
-            key=k,
-            value=float(v),
-            initial=float(v0),
-            std_error=float(s),
-            ci95_low=float(v - 1.96 * s),
-            ci95_high=float(v + 1.96 * s),
-            stage=stage,
-        )
-        for k, v, v0, s in zip(keys, x_fit, x0, se, strict=True)
+        ParameterEstimate.from_fit(k, v, v0, e, stage)
+        for k, v, v0, e in zip(keys, x_fit, x0, se, strict=True)
     ]
     for k, v in zip(keys, x_fit, strict=True):
         set_value(work, k, float(v))

@@ -149,14 +149,12 @@ def fit_quadrant(records: list[FitData]) -> tuple[dict[str, Any], list[Parameter
         damper[key] = {c: float(val) for c, val in zip(("c1", "c2", "c3", "c4"), p, strict=True)}
         for c, val, s in zip(("c1", "c2", "c3", "c4"), p, se, strict=True):
             params.append(
-                ParameterEstimate(
-                    key=f"damper.{key}.{c}",
-                    value=float(val),
-                    initial=math.nan,
-                    std_error=float(s),
-                    ci95_low=float(val - 1.96 * s),
-                    ci95_high=float(val + 1.96 * s),
-                    stage=f"quadrant {key} ({rule}): linear in c1..c3 for each c4, then joint",
+                ParameterEstimate.from_fit(
+                    f"damper.{key}.{c}",
+                    val,
+                    math.nan,
+                    s,
+                    f"quadrant {key} ({rule}): linear in c1..c3 for each c4, then joint",
                 )
             )
     return damper, params, ok

@@ -29,6 +29,22 @@ class ParameterEstimate:
     ci95_high: float | None = None
     stage: str = ""
 
+    @classmethod
+    def from_fit(
+        cls, key: str, value: float, initial: float, std_error: float, stage: str = ""
+    ) -> ParameterEstimate:
+        """An estimate with its standard error and the 95 % interval ``±1.96·σ``."""
+        value, std_error = float(value), float(std_error)
+        return cls(
+            key=key,
+            value=value,
+            initial=float(initial),
+            std_error=std_error,
+            ci95_low=value - 1.96 * std_error,
+            ci95_high=value + 1.96 * std_error,
+            stage=stage,
+        )
+
     def to_summary(self) -> dict[str, Any]:
         return {
             "key": self.key,

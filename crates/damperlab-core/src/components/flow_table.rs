@@ -167,7 +167,7 @@ impl FlowTable {
     #[inline]
     pub fn eval(&self, dp: f64) -> Option<(f64, f64)> {
         let n = self.dp.len();
-        if !(self.complete && n >= 2 && dp >= self.dp[0] && dp <= self.dp[n - 1]) {
+        if !(self.complete && dp >= self.dp[0] && dp <= self.dp[n - 1]) {
             return None;
         }
         let k = self.index.interval(&self.dp, dp);
